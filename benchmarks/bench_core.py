@@ -20,14 +20,18 @@ baseline
     solution with NumPy (the library computes it too).
 reference
     The hand-written right-hand side with ``solve_ivp(method="DOP853",
-    rtol=1e-12, atol=1e-14)``, for the accuracy of the impact peak (first
-    local maximum of the GRF before 50 ms, on the output grid).
+    rtol=1e-12, atol=1e-14)``, for the accuracy of the impact peak: the
+    first local maximum of the sampled GRF before 50 ms (:func:`first_maximum`,
+    so that the reference needs only 50 ms), which the script checks is the
+    library's impact peak (:func:`runimpact.metrics.impact_peak`,
+    ``rule="simulated"``) on every curve of the sweep.
 
 The sweep has 1,000 parameter sets (k1 uniform in 1--20 kN/m, c1 uniform in
 100--1000 N s/m, fixed seed).  The baseline is timed on a random subset of
 100 of them and scaled by 10 (the output says so).  The script exits with
-status 1 if the sweep speed-up is below 20 or the library's impact peaks
-differ from the reference by more than 0.1 %.
+status 1 if the sweep speed-up is below 20, the library's impact peaks
+differ from the reference by more than 0.1 %, or the first maximum is not
+the library's impact peak on some curve.
 
 Units: SI (k1 [N/m], c1 [N s/m], forces [N], times [s]).
 """
@@ -86,8 +90,13 @@ def scipy_run(p, t_grid, method="RK45", rtol=RTOL, atol=ATOL):
     return ln_grf(sol.y[0], sol.y[4], p), sol.nfev
 
 
-def impact_peak(t, grf):
-    """First local maximum of the GRF before PEAK_WINDOW: (t [s], F [N]) or None."""
+def first_maximum(t, grf):
+    """First local maximum of the sampled GRF before PEAK_WINDOW: (t [s], F [N]) or None.
+
+    A comparison of integrators on the output grid, not the impact-peak rule:
+    main() checks that it equals runimpact.metrics.impact_peak (the library's
+    one definition) on the sweep's curves.
+    """
     g = np.asarray(grf)
     idx = np.flatnonzero((g[1:-1] > g[:-2]) & (g[1:-1] >= g[2:])) + 1
     idx = idx[t[idx] < PEAK_WINDOW]
@@ -194,7 +203,7 @@ def main(argv=None):
     vals = model.values()
     pvec = np.array([vals[n] for n in cs.param_names])
     y0 = model.initial_state(vals)
-    t_int, _, (tt, yy, _, _) = timed(
+    t_int, _, (tt, yy, *_) = timed(
         lambda: cs.run(y0, pvec, T_END, DT, RTOL, ATOL, H_MAX, 1_000_000, True), 200)
     t_int_nodense, _, _ = timed(
         lambda: cs.run(y0, pvec, T_END, T_END, RTOL, ATOL, H_MAX, 1_000_000, True), 200)
@@ -222,20 +231,30 @@ def main(argv=None):
     ratio_one = base_one_min / lib_one_min      # minima: least disturbed by other jobs
     all_to_t_end = bool(np.all(sw.status == 0))
 
+    # -- the first maximum is the library's impact peak on every curve -----
+    from runimpact import metrics
+
+    def same_peak(t_i, g_i):
+        p, q = metrics.impact_peak(t_i, g_i, rule="simulated"), first_maximum(t_i, g_i)
+        return (p is None and q is None) or (p is not None and q is not None
+                                             and (p.time, p.value) == (float(q[0]), float(q[1])))
+
+    rule_mismatch = sum(not same_peak(*sw.curve(i)) for i in range(N_SWEEP))
+
     # -- accuracy of the impact peak vs the tight reference -----------------
     acc_grid = grid[grid <= PEAK_WINDOW + 10 * DT]
     g_ref, _ = scipy_run(p0, acc_grid, method="DOP853", rtol=1e-12, atol=1e-14)
-    ref_peak = impact_peak(acc_grid, g_ref)
-    err_lib_one = abs(impact_peak(r.t, r.grf)[1] / ref_peak[1] - 1)
-    err_base_one = abs(impact_peak(grid, g_base)[1] / ref_peak[1] - 1)
+    ref_peak = first_maximum(acc_grid, g_ref)
+    err_lib_one = abs(first_maximum(r.t, r.grf)[1] / ref_peak[1] - 1)
+    err_base_one = abs(first_maximum(grid, g_base)[1] / ref_peak[1] - 1)
     err_lib, err_base, no_peak, dt_peak = [], [], 0, []
     for i in subset:
         g_ref_i, _ = scipy_run(p0 | {"k1": k1[i], "c1": c1[i]}, acc_grid, method="DOP853",
                                rtol=1e-12, atol=1e-14)
-        pr = impact_peak(acc_grid, g_ref_i)
+        pr = first_maximum(acc_grid, g_ref_i)
         t_i, g_i = sw.curve(i)
-        pl = impact_peak(t_i, g_i)
-        pb = impact_peak(grid, base_curves[i])
+        pl = first_maximum(t_i, g_i)
+        pb = first_maximum(grid, base_curves[i])
         if pr is None:
             no_peak += 1
             assert pl is None, f"run {i}: library finds an impact peak the reference does not"
@@ -250,6 +269,7 @@ def main(argv=None):
 
     ok_ratio = ratio_sweep >= TARGET_RATIO
     ok_acc = err_lib_max <= TARGET_ACCURACY
+    ok_rule = rule_mismatch == 0
     rows = [
         ("machine", f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
                     f"NumPy {np.__version__}, SciPy {scipy.__version__}, Numba "
@@ -290,9 +310,11 @@ def main(argv=None):
         ("impact peak error: baseline (max)", f"{err_base_max:.2e}"),
         ("impact peak time difference: library (max)", f"{max(dt_peak, default=0) * 1e3:.3f} ms"),
         ("runs without an impact peak before 50 ms", f"{no_peak} of {N_SUBSET}"),
+        ("first maximum != metrics.impact_peak (sweep curves)", f"{rule_mismatch} of {N_SWEEP}"),
         ("GRF curves, library vs baseline (max abs diff / peak)", f"{curve_diff:.1e}"),
-        ("verdict", "PASS" if ok_ratio and ok_acc else
-         "FAIL: " + ", ".join(x for x, ok in (("speed-up", ok_ratio), ("accuracy", ok_acc)) if not ok)),
+        ("verdict", "PASS" if ok_ratio and ok_acc and ok_rule else
+         "FAIL: " + ", ".join(x for x, ok in (("speed-up", ok_ratio), ("accuracy", ok_acc),
+                                              ("peak rule", ok_rule)) if not ok)),
     ]
     w = max(len(k) for k, _ in rows)
     text = "\n".join(f"{k:<{w}}  {v}" for k, v in rows)
@@ -304,7 +326,7 @@ def main(argv=None):
               "| quantity | value |", "|---|---|"]
         md += [f"| {k.strip()} | {v} |" for k, v in rows]
         Path(__file__).with_name("RESULTS.md").write_text("\n".join(md) + "\n")
-    return 0 if ok_ratio and ok_acc else 1
+    return 0 if ok_ratio and ok_acc and ok_rule else 1
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ from scipy.optimize import brentq
 
 import runimpact as ri
 from runimpact import SimulationError
-from runimpact.studies import liu_nigg
+from reference_models import LN_V0, ln_ground_force, ln_params, ln_rhs
 
 TIGHT = dict(rtol=1e-10, atol=1e-12)
 
@@ -302,20 +302,16 @@ def test_kim_proportional_damping_equals_modal_solution():
 # ======================================================================
 # Liu-Nigg: compiled integrator vs solve_ivp on a hand-written RHS
 # ======================================================================
-LN_COMMON = dict(m1=6.15, m2=6.00, m3=12.58, m4=50.34, k1=6.0e3, k2=6.0e3, k3=10.0e3, k4=10.0e3,
-                 k5=18.0e3, c1=300.0, c2=650.0, c4=1900.0, A_c=2.0, a=1.0e6, c=2.0e4, e=1, g=9.81)
-LN_SHOE = {"hard": dict(b=1.38, d=0.75), "soft": dict(b=1.56, d=0.73)}
-LN_V0 = 0.6
+# The LN equations and parameter values typed by hand from the model notes, in
+# tests/reference_models.py: nothing of the package (derivation, code generation,
+# study module) is used.  The typed values are checked against the catalogue's.
+ln_ground = ln_ground_force
 
 
-def ln_params(shoe, **kw):
-    return LN_COMMON | LN_SHOE[shoe] | kw
-
-
-# The LN equations typed by hand (from the model notes, not generated): the
-# study module's independent right-hand side, shared with the benchmark.
-ln_ground = liu_nigg.ln_ground_force
-ln_rhs = liu_nigg.ln_rhs
+@pytest.mark.parametrize("shoe", ["hard", "soft"])
+def test_liu_nigg_reference_values_equal_the_catalogue(shoe):
+    typed = ln_params(shoe) | {f"v{i}_0": LN_V0 for i in range(1, 5)}
+    assert ri.model("liu-nigg", shoe=shoe).values() == typed
 
 
 def ln_reference(shoe, t_grid, method="DOP853", rtol=1e-12, atol=1e-14, **kw):
@@ -521,9 +517,11 @@ def test_blow_up_raises_simulation_error():
 
 
 def test_sweep_failure_names_the_runs():
-    with pytest.raises(SimulationError, match=r"1 of 2 runs failed \(runs \[1\]\)"):
-        # k = 1e12 N/m: a 26 us stance in ~50 steps; k = 20 kN/m needs > 260 steps of h_max.
-        ri.sweep(hopping(), {"k_ver": [1.0e12, 2.0e4]}, 0.3, max_steps=100)
+    with pytest.raises(SimulationError,
+                       match=r"1 of 2 runs failed: exceeded the maximum number of steps \(runs \[1\]\)"):
+        # k = 1e12 N/m: a 26 us stance in ~50 steps (resolved by dt = 1 us);
+        # k = 20 kN/m needs > 260 steps of h_max.
+        ri.sweep(hopping(), {"k_ver": [1.0e12, 2.0e4]}, 0.3, dt=1e-6, max_steps=100)
 
 
 @pytest.mark.parametrize("setting, kwargs", [

@@ -11,6 +11,10 @@ papers where ``../shared/notes/models.md`` records a check against them.
 
 from __future__ import annotations
 
+import dataclasses
+import difflib
+import inspect
+import math
 from typing import Callable
 
 from .constants import G
@@ -63,19 +67,28 @@ def model(name: str, **overrides):
     ValueError
         For an unknown option or parameter, or an invalid value.
     """
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a catalogue name (str), got {type(name).__name__} {name!r}")
     try:
         build, _ = _REGISTRY[name]
     except KeyError:
-        raise KeyError(f"no model {name!r} in the catalogue; models are {catalogue()}") from None
-    import inspect
-    options = {k: overrides.pop(k) for k in list(overrides)
-               if k in inspect.signature(build).parameters}
-    m = build(**options)
+        close = difflib.get_close_matches(name, catalogue(), n=1)
+        raise KeyError(f"no model {name!r} in the catalogue"
+                       f"{f' (did you mean {close[0]!r}?)' if close else ''}; "
+                       f"models are {catalogue()}") from None
+    signature = inspect.signature(build).parameters
+    options = {k: overrides.pop(k) for k in list(overrides) if k in signature}
+    try:
+        m = build(**options)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"model {name!r} with options {options}: {err} "
+                         f"(options of {name!r}: {list(signature)})") from None
     return m.with_params(**overrides) if overrides else m
 
 
-def _P(name, value, unit, description, minimum=None, strict=False):
-    return Parameter(name, None if value is None else float(value), unit, description, minimum, strict)
+def _P(name, value, unit, description, minimum=None, strict=False, maximum=None):
+    p = Parameter(name, None, unit, description, minimum, strict, maximum)
+    return p if value is None else dataclasses.replace(p, value=p.checked(value))
 
 
 def _mass(name, value, description):
@@ -126,7 +139,8 @@ def _slip(mass=70.0, k_leg=10.0 * kN, L0=0.95, theta0=0.35, vx0=3.5, vy0=0.6):
         name="spring-mass-2d", title="One-body 2-D spring-mass running model",
         parameters=(_mass("m", mass, "body mass"), _k("k_leg", k_leg, "leg stiffness"),
                     _P("L0", L0, "m", "rest leg length", 0.0, strict=True),
-                    _P("theta0", theta0, "rad", "leg angle from vertical at touchdown", 0.0),
+                    _P("theta0", theta0, "rad", "leg angle from vertical at touchdown", 0.0,
+                       maximum=math.pi / 2),
                     _v("vx0", vx0, "forward speed at touchdown"),
                     _v("vy0", vy0, "downward velocity at touchdown"), _g),
         citation="blickhan1989; mcmahon1990", source="review section 2.1.1 (eq 3 is 1-D; this is the 2-D model it describes)",

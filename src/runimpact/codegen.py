@@ -34,23 +34,26 @@ __all__ = ["CompiledSystem", "compile_system"]
 class _NumbaPrinter(PythonCodePrinter):
     """Python printer whose output Numba compiles (``math`` functions, ternaries)."""
 
-    def _print_Max(self, expr):
+    # Max, Min, sign and Heaviside propagate NaN (Python's max(0, nan) is 0,
+    # max(nan, 0) is nan): a NaN force must reach the integrator's
+    # non-finite check, never become 0 N.
+    def _fold(self, helper, expr):
+        """``helper(helper(a, b), c)...`` of the arguments of ``expr``."""
         args = [self._print(a) for a in expr.args]
         out = args[0]
         for a in args[1:]:
-            out = f"max({out}, {a})"
+            out = f"{helper}({out}, {a})"
         return out
 
+    def _print_Max(self, expr):
+        return self._fold("_fmax", expr)
+
     def _print_Min(self, expr):
-        args = [self._print(a) for a in expr.args]
-        out = args[0]
-        for a in args[1:]:
-            out = f"min({out}, {a})"
-        return out
+        return self._fold("_fmin", expr)
 
     def _print_sign(self, expr):
         a = self._print(expr.args[0])
-        return f"(1.0 if ({a}) > 0 else (-1.0 if ({a}) < 0 else 0.0))"
+        return f"_sign({a})"
 
     def _print_Abs(self, expr):
         return f"abs({self._print(expr.args[0])})"
@@ -68,7 +71,29 @@ class _NumbaPrinter(PythonCodePrinter):
 
     def _print_Heaviside(self, expr):
         a = self._print(expr.args[0])
-        return f"(1.0 if ({a}) > 0 else 0.0)"
+        h0 = expr.args[1] if len(expr.args) > 1 else sm.Rational(1, 2)
+        return f"_heaviside({a}, {self._print(sm.Float(h0))})"
+
+
+# Helpers of the generated source (compiled and inlined by Numba; plain
+# Python when the source is executed without Numba).  Only those a source
+# calls are written into it (:func:`helper_source`).
+_HELPERS = '''
+def _fmax(a, b):
+    return a if (a > b or a != a) else b
+
+
+def _fmin(a, b):
+    return a if (a < b or a != a) else b
+
+
+def _sign(a):
+    return 1.0 if a > 0 else (-1.0 if a < 0 else (0.0 if a == 0 else a))
+
+
+def _heaviside(a, h0):
+    return 1.0 if a > 0 else (0.0 if a < 0 else (h0 if a == 0 else a))
+'''
 
 
 @dataclass
@@ -126,6 +151,23 @@ def sweep(Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop, keep, G, S, n_va
 """
 
 
+_HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside")
+
+
+def helper_source(body: str) -> str:
+    """Definitions of the printer's helpers that ``body`` calls ("" if none)."""
+    blocks = [b for b in _HELPERS.strip().split("\n\n\n")]
+    used = [b for b, name in zip(blocks, _HELPER_NAMES) if f"{name}(" in body]
+    return "\n\n\n".join(used) + ("\n\n\n" if used else "")
+
+
+def jit_helpers(namespace: dict) -> None:
+    """Compile (inlined) the helpers defined in ``namespace`` by :func:`helper_source`."""
+    for name in _HELPER_NAMES:
+        if name in namespace:
+            namespace[name] = numba.njit(inline="always")(namespace[name])
+
+
 def _lines(printer, targets, exprs, indent="    "):
     temps, reduced = sm.cse(exprs, symbols=sm.numbered_symbols("_c"), optimizations="basic")
     out = [f"{indent}{printer.doprint(v)} = {printer.doprint(e)}" for v, e in temps]
@@ -151,7 +193,7 @@ def generate_source(system) -> str:
 
     qdd = [sm.sympify(e).xreplace(rename) for e in system.qdd]
     outs = [sm.sympify(e).xreplace(rename) for e in system.outputs.values()]
-    src = ["import math", "", "def rhs(t, y, p, dy):"]
+    src = ["def rhs(t, y, p, dy):"]
     src += unpack()
     src += [f"    dy[{i}] = {ys[n + i]}" for i in range(n)]
     src += _lines(printer, [f"dy[{n + i}]" for i in range(n)], qdd)
@@ -159,7 +201,8 @@ def generate_source(system) -> str:
     src += _lines(printer, ["_out"], [outs[0]]) + ["    return _out"]
     src += ["", "def outputs(y, p, out):"] + unpack()
     src += _lines(printer, [f"out[{i}]" for i in range(len(outs))], outs)
-    return "\n".join(src) + "\n"
+    body = "\n".join(src) + "\n"
+    return "import math\n\n" + helper_source(body) + body
 
 
 def compile_system(system) -> CompiledSystem:
@@ -183,6 +226,7 @@ def compile_system(system) -> CompiledSystem:
         return _CACHE[key]
     namespace: dict = {}
     exec(compile(source, "<runimpact generated rhs>", "exec"), namespace)
+    jit_helpers(namespace)
     rhs = numba.njit(integrate.RHS_SIGNATURE, error_model="numpy")(namespace["rhs"])
     grf = numba.njit(integrate.GRF_SIGNATURE, error_model="numpy")(namespace["grf"])
     outputs = numba.njit(integrate.OUTPUTS_SIGNATURE, error_model="numpy")(namespace["outputs"])
@@ -198,4 +242,498 @@ def compile_system(system) -> CompiledSystem:
         source=source,
     )
     _CACHE[key] = compiled
+    return compiled
+
+
+# ======================================================================
+# Mass-matrix form: M(q, t) du/dt = f(q, u, t), for planar multibody models
+# ======================================================================
+# Added for :mod:`runimpact.planar`.  The functions above are untouched.
+#
+# A :class:`MassMatrixSystem` holds a model's mass matrix M and forcing f
+# (SymPy, e.g. from ``sympy.physics.mechanics.KanesMethod``), the element
+# forces they use (contact and coupling forces, computed first), extra
+# first-order states (e.g. the horizontal spring extension of a contact
+# point), prescribed inputs (quintic splines of time whose piecewise-
+# polynomial coefficients travel in the parameter vector) and outputs.
+# :func:`compile_mass_matrix_system` generates
+#
+# ``rhs(t, y, p, dy)``      state ``y = [q, u, extra, clock]``; fills M and f,
+#                           solves M du/dt = f (Cholesky, M is symmetric
+#                           positive definite) and writes ``dy``;
+# ``grf(y, p)``             vertical GRF [N] (time read from the clock state);
+# ``outputs(y, p, dy, out)`` every output; ``dy`` (from ``rhs``) supplies du/dt,
+#
+# with the signatures of :mod:`runimpact.integrate`, so that
+# :func:`runimpact.integrate.dopri5` integrates them unchanged.  The last
+# state is a clock (d clock/dt = 1): ``grf`` and ``outputs`` have no time
+# argument, and the integrator's dense output reproduces a linear clock
+# exactly.
+#
+# The generated source is written to a file named by the hash of its text
+# (in :func:`generated_cache_dir`) and imported, so that Numba's disk cache
+# keeps the compiled functions across processes; the spline evaluator and
+# the Cholesky solver are part of that text, so a change to either changes
+# the hash.  Without a writable cache directory the source is executed in
+# memory and compiled without a disk cache.
+
+import hashlib as _hashlib
+import importlib.util as _importlib_util
+import os as _os
+import sys as _sys
+from pathlib import Path as _Path
+
+from numba import types as _nbtypes
+
+_VEC = _nbtypes.float64[::1]
+_MAT = _nbtypes.float64[:, ::1]
+#: Signature of a mass-matrix system's ``outputs(y, p, dy, out)``.
+OUTPUTS_DY_SIGNATURE = _nbtypes.void(_VEC, _VEC, _VEC, _VEC)
+_RHS_T = _nbtypes.FunctionType(integrate.RHS_SIGNATURE)
+_OUT_DY_T = _nbtypes.FunctionType(OUTPUTS_DY_SIGNATURE)
+
+#: Number of polynomial coefficients of a quintic spline interval.
+SPLINE_ORDER = 6
+
+# Helpers compiled into every generated mass-matrix module.  Kept as text:
+# they are part of the hashed source (see above).
+_MM_HELPERS = '''
+@numba.njit(inline="always", cache=_CACHE)
+def _mm_fmax(a, b):
+    return a if (a > b or a != a) else b
+
+
+@numba.njit(inline="always", cache=_CACHE)
+def _mm_fmin(a, b):
+    return a if (a < b or a != a) else b
+
+
+@numba.njit(cache=_CACHE, error_model="numpy")
+def _ppoly3(p, hdr, j, t):
+    """Value, first and second derivative of spline j at time t.
+
+    The spline header at p[hdr + 2 j], p[hdr + 2 j + 1] holds the offset of
+    its data and its number of intervals n; the data are the n + 1
+    breakpoints, then 6 coefficients per interval (highest power first, in
+    powers of t - breakpoint, as scipy's PPoly).  Outside the breakpoints
+    (beyond a rounding tolerance) the result is NaN.
+    """
+    off = int(p[hdr + 2 * j])
+    n = int(p[hdr + 2 * j + 1])
+    a = p[off]
+    b = p[off + n]
+    tol = 1e-9 * (b - a)
+    if not (t >= a - tol and t <= b + tol):
+        nan = math.nan
+        return nan, nan, nan
+    lo = 0
+    hi = n - 1
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if p[off + mid] <= t:
+            lo = mid
+        else:
+            hi = mid - 1
+    x = t - p[off + lo]
+    c = off + n + 1 + 6 * lo
+    v = p[c]
+    d1 = 0.0
+    d2 = 0.0
+    for k in range(1, 6):
+        d2 = d2 * x + 2.0 * d1
+        d1 = d1 * x + v
+        v = v * x + p[c + k]
+    return v, d1, d2
+
+
+@numba.njit(cache=_CACHE, error_model="numpy")
+def _chol_solve(A, b, n):
+    """Solve A x = b in place (b becomes x) for symmetric positive definite A.
+
+    Only the lower triangle of A is read; it is overwritten by the Cholesky
+    factor.  A matrix that is not positive definite gives NaN.
+    """
+    for j in range(n):
+        s = A[j, j]
+        for k in range(j):
+            s -= A[j, k] * A[j, k]
+        if not s > 0.0:
+            for i in range(n):
+                b[i] = math.nan
+            return
+        d = math.sqrt(s)
+        A[j, j] = d
+        for i in range(j + 1, n):
+            s = A[i, j]
+            for k in range(j):
+                s -= A[i, k] * A[j, k]
+            A[i, j] = s / d
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= A[i, k] * b[k]
+        b[i] = s / A[i, i]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for k in range(i + 1, n):
+            s -= A[k, i] * b[k]
+        b[i] = s / A[i, i]
+'''
+
+
+class FMax(sm.Function):
+    """Unevaluated maximum of its arguments, for generated code.
+
+    ``sympy.Max`` re-simplifies itself whenever an expression holding it is
+    rebuilt (substitution, common-subexpression elimination), which costs
+    seconds on the contact laws of a multibody model; ``FMax`` is left as
+    it is and printed as a NaN-propagating maximum.  :func:`unevaluated`
+    turns ``Max``/``Min`` into ``FMax``/``FMin``.
+    """
+
+    is_real = True
+
+
+class FMin(sm.Function):
+    """Unevaluated minimum (see :class:`FMax`)."""
+
+    is_real = True
+
+
+def unevaluated(expr):
+    """``expr`` with every ``Max``/``Min`` replaced by :class:`FMax`/:class:`FMin`."""
+    expr = sm.sympify(expr)
+    if not expr.has(sm.Max, sm.Min):
+        return expr
+    return expr.replace(sm.Max, FMax).replace(sm.Min, FMin)
+
+
+class _MMPrinter(_NumbaPrinter):
+    """The Numba printer, plus :class:`FMax`/:class:`FMin` (NaN-propagating)."""
+
+    def _nested(self, name, expr):
+        args = [self._print(a) for a in expr.args]
+        out = args[0]
+        for a in args[1:]:
+            out = f"{name}({out}, {a})"
+        return out
+
+    def _print_FMax(self, expr):
+        return self._nested("_mm_fmax", expr)
+
+    def _print_FMin(self, expr):
+        return self._nested("_mm_fmin", expr)
+
+
+def _mm_lines(printer, targets, exprs, indent="    "):
+    """Like :func:`_lines`, with SymPy's plain ``cse`` (no ``factor_terms``
+    pre-pass, which costs seconds on a multibody model's outputs)."""
+    temps, reduced = sm.cse(exprs, symbols=sm.numbered_symbols("_c"))
+    out = [f"{indent}{printer.doprint(v)} = {printer.doprint(e)}" for v, e in temps]
+    for tgt, e in zip(targets, reduced):
+        out.append(f"{indent}{tgt} = {printer.doprint(e)}")
+    return out
+
+
+@dataclass
+class MassMatrixSystem:
+    """A model's equations in mass-matrix form, for :func:`compile_mass_matrix_system`.
+
+    Attributes
+    ----------
+    q, u : list of sympy.Symbol
+        Coordinates and speeds (``dq/dt = u``); SI units.
+    udot : list of sympy.Symbol
+        Symbols of du/dt, usable in ``outputs`` only.
+    mass_matrix : sympy.Matrix (n, n)
+        M(q, t), symmetric positive definite.
+    forcing : sympy.Matrix (n, 1)
+        f(q, u, t); may use the ``forces`` symbols.
+    forces : list of (sympy.Symbol, expression)
+        Element forces [N] (or torques [N m]), computed before M and f; an
+        expression may use earlier ``forces`` symbols.
+    extra : list of (sympy.Symbol, expression)
+        Further first-order states and their rates (may use ``forces``).
+    inputs : list of (sympy.Symbol, sympy.Symbol, sympy.Symbol)
+        Prescribed functions of time: value, first and second derivative of
+        spline ``j`` of the parameter vector's spline header.
+    params : list of sympy.Symbol
+        Named parameters, ``p[0:len(params)]``; the spline header follows at
+        ``p[len(params)]``.
+    time : sympy.Symbol
+        The time symbol, t [s].
+    outputs : dict
+        Output name -> expression (may use everything above).
+    grf : expression
+        Vertical ground reaction force [N], for take-off detection.
+    """
+
+    q: list
+    u: list
+    udot: list
+    mass_matrix: object
+    forcing: object
+    forces: list
+    extra: list
+    inputs: list
+    params: list
+    time: object
+    outputs: dict
+    grf: object
+
+
+@dataclass
+class CompiledMassMatrixSystem:
+    """Compiled functions of a :class:`MassMatrixSystem`.
+
+    Attributes
+    ----------
+    rhs, grf, outputs : numba dispatchers
+        ``rhs(t, y, p, dy)``, ``grf(y, p)``, ``outputs(y, p, dy, out)``.
+    n_q : int
+        Number of coordinates (= speeds).
+    n_state : int
+        Length of the state ``[q, u, extra, clock]``.
+    clock : int
+        Index of the clock state (the last).
+    output_names, param_names : list of str
+    spline_header : int
+        Index in the parameter vector of the spline header.
+    source : str
+        The generated Python source.
+    path : str or None
+        The file the source was imported from (None: executed in memory).
+    """
+
+    rhs: object
+    grf: object
+    outputs: object
+    n_q: int
+    n_state: int
+    clock: int
+    output_names: list
+    param_names: list
+    spline_header: int
+    source: str
+    path: object = None
+
+    def run(self, y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop):
+        """:func:`runimpact.integrate.dopri5` on this system; returns its tuple."""
+        return integrate.dopri5(self.rhs, self.grf, y0, p, t_end, dt, rtol, atol, h_max,
+                                max_steps, stop)
+
+    def evaluate(self, y, p, outs, deriv):
+        """Outputs and state derivatives at every row of ``y`` (in place)."""
+        evaluate_timed(self.rhs, self.outputs, y, p, outs, deriv, self.clock)
+
+
+@numba.njit(_nbtypes.void(_RHS_T, _OUT_DY_T, _MAT, _VEC, _MAT, _MAT, _nbtypes.int64), cache=True)
+def evaluate_timed(rhs, outputs, y, p, outs, deriv, clock):
+    """Derivatives and outputs of a time-dependent system at every row of ``y``.
+
+    ``rhs`` is called at the time held in column ``clock`` of ``y``, then
+    ``outputs(y, p, dy, out)`` with that derivative.
+    """
+    for i in range(y.shape[0]):
+        rhs(y[i, clock], y[i], p, deriv[i])
+        outputs(y[i], p, deriv[i], outs[i])
+
+
+_MM_CACHE: dict[str, CompiledMassMatrixSystem] = {}
+
+
+def generated_cache_dir():
+    """Directory of generated modules (``RUNIMPACT_CACHE_DIR``, else ``~/.cache/runimpact``).
+
+    Returns
+    -------
+    pathlib.Path or None
+        None when the directory cannot be created or written.
+    """
+    base = _os.environ.get("RUNIMPACT_CACHE_DIR")
+    path = _Path(base) if base else _Path.home() / ".cache" / "runimpact" / "generated"
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError:
+        return None
+    return path
+
+
+def generate_mass_matrix_source(system: MassMatrixSystem, cache: bool = True,
+                                solver: str = "cholesky") -> str:
+    """Python source of ``rhs``, ``grf`` and ``outputs`` of a mass-matrix system.
+
+    Parameters
+    ----------
+    system : MassMatrixSystem
+    cache : bool
+        Whether the Numba decorators in the source use the disk cache (only
+        for source imported from a file).
+    solver : {"cholesky", "lapack"}
+        How ``rhs`` solves ``M du/dt = f``: the compiled Cholesky
+        factorisation of the lower triangle (default), or
+        ``numpy.linalg.solve`` (LAPACK's LU) on the full matrix (kept for
+        the benchmark that compares them).
+
+    Returns
+    -------
+    str
+    """
+    q, u = list(system.q), list(system.u)
+    n = len(q)
+    extra = list(system.extra)
+    n_state = 2 * n + len(extra) + 1
+    clock = n_state - 1
+    ys = [sm.Symbol(f"_y{i}", real=True) for i in range(n_state - 1)]
+    ps = [sm.Symbol(f"_p{i}", real=True) for i in range(len(system.params))]
+    acc = [sm.Symbol(f"_a{i}", real=True) for i in range(n)]
+    fs = [sm.Symbol(f"_f{i}", real=True) for i in range(len(system.forces))]
+    ins = [tuple(sm.Symbol(f"_i{j}_{k}", real=True) for k in range(3))
+           for j in range(len(system.inputs))]
+    t = sm.Symbol("t", real=True)
+    rename = {s: y for s, y in zip(q + u + [e for e, _ in extra], ys)}
+    rename |= dict(zip(system.params, ps)) | dict(zip(system.udot, acc))
+    rename |= {f: s for (f, _), s in zip(system.forces, fs)}
+    for sy, sx in zip(system.inputs, ins):
+        rename |= dict(zip(sy, sx))
+    rename[system.time] = t
+    hdr = len(system.params)
+    printer = _MMPrinter({"fully_qualified_modules": True, "standard": "python3"})
+
+    def ren(e):
+        return unevaluated(e).xreplace(rename)
+
+    # Element forces in terms of the state only (earlier forces substituted),
+    # so that no common subexpression refers to a force not yet computed.
+    force_exprs = []
+    done: dict = {}
+    for (_, e), f in zip(system.forces, fs):
+        e = ren(e).xreplace(done)
+        force_exprs.append(e)
+        done[f] = e
+
+    def head(time_from_clock):
+        lines = [f"    {y} = y[{i}]" for i, y in enumerate(ys)]
+        if time_from_clock:
+            lines.append(f"    t = y[{clock}]")
+        lines += [f"    {p} = p[{i}]" for i, p in enumerate(ps)]
+        for j, (v, d1, d2) in enumerate(ins):
+            lines.append(f"    {v}, {d1}, {d2} = _ppoly3(p, {hdr}, {j}, t)")
+        return lines
+
+    dec = "@numba.njit({sig}, cache=_CACHE, error_model=\"numpy\")"
+    src = []
+    # rhs
+    src += [dec.format(sig="RHS_SIGNATURE"), "def rhs(t, y, p, dy):"] + head(False)
+    src += _mm_lines(printer, [str(f) for f in fs] + [f"dy[{2 * n + k}]" for k in range(len(extra))],
+                  force_exprs + [ren(r).xreplace(done) for _, r in extra])
+    src += [f"    dy[{i}] = {ys[n + i]}" for i in range(n)]
+    src += [f"    dy[{clock}] = 1.0", f"    _M = np.empty(({n}, {n}))", f"    _b = np.empty({n})"]
+    if solver not in ("cholesky", "lapack"):
+        raise ValueError(f"solver must be 'cholesky' or 'lapack', got {solver!r}")
+    M = system.mass_matrix
+    targets, exprs = [], []
+    for i in range(n):
+        for j in range(i + 1):
+            targets.append(f"_M[{i}, {j}]")
+            exprs.append(ren(M[i, j]))
+    for i in range(n):
+        targets.append(f"_b[{i}]")
+        exprs.append(ren(system.forcing[i]))
+    src += _mm_lines(printer, targets, exprs)
+    if solver == "cholesky":
+        src += [f"    _chol_solve(_M, _b, {n})"]
+    else:
+        src += [f"    _M[{j}, {i}] = _M[{i}, {j}]" for i in range(n) for j in range(i)]
+        src += ["    _b = np.linalg.solve(_M, _b)"]
+    src += [f"    dy[{n + i}] = _b[{i}]" for i in range(n)]
+    # grf
+    src += ["", dec.format(sig="GRF_SIGNATURE"), "def grf(y, p):"] + head(True)
+    src += _mm_lines(printer, ["_out"], [ren(system.grf).xreplace(done)]) + ["    return _out"]
+    # outputs
+    src += ["", dec.format(sig="OUTPUTS_DY_SIGNATURE"), "def outputs(y, p, dy, out):"] + head(True)
+    src += [f"    {a} = dy[{n + i}]" for i, a in enumerate(acc)]
+    src += _mm_lines(printer, [str(f) for f in fs], force_exprs)
+    src += _mm_lines(printer, [f"out[{i}]" for i in range(len(system.outputs))],
+                  [ren(e) for e in system.outputs.values()])
+    body = "\n".join(src) + "\n"
+    # The printer's own helpers (_fmax, ...) that the body calls, compiled
+    # inline before the functions that use them are compiled.
+    helpers = globals().get("helper_source")
+    helper_names = globals().get("_HELPER_NAMES", ())
+    head_src = ["import math", "import numba", "import numpy as np",
+                "from runimpact.integrate import RHS_SIGNATURE, GRF_SIGNATURE",
+                "from runimpact.codegen import OUTPUTS_DY_SIGNATURE", "",
+                f"_CACHE = {bool(cache)}", ""]
+    used = helpers(body) if helpers else ""
+    if used:
+        head_src += [used]
+        head_src += [f"{name} = numba.njit(inline='always', cache=_CACHE)({name})"
+                     for name in helper_names if f"def {name}(" in used]
+    head_src += [_MM_HELPERS, ""]
+    return "\n".join(head_src) + "\n" + body
+
+
+def _import_generated(source: str):
+    """Write ``source`` to the cache directory (named by its hash) and import it."""
+    directory = generated_cache_dir()
+    if directory is None:
+        return None, None
+    digest = _hashlib.sha256(source.encode()).hexdigest()[:20]
+    name = f"runimpact_mm_{digest}"
+    path = directory / f"{name}.py"
+    try:
+        if not path.exists() or path.read_text() != source:
+            tmp = path.with_suffix(f".tmp{_os.getpid()}")
+            tmp.write_text(source)
+            _os.replace(tmp, path)   # atomic: another process may read it
+    except OSError:
+        return None, None
+    if name in _sys.modules:
+        return _sys.modules[name], str(path)
+    spec = _importlib_util.spec_from_file_location(name, path)
+    module = _importlib_util.module_from_spec(spec)
+    _sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module, str(path)
+
+
+def compile_mass_matrix_system(system: MassMatrixSystem,
+                               solver: str = "cholesky") -> CompiledMassMatrixSystem:
+    """Generate and compile a mass-matrix system (cached in memory and on disk).
+
+    Parameters
+    ----------
+    system : MassMatrixSystem
+    solver : {"cholesky", "lapack"}
+        See :func:`generate_mass_matrix_source`.
+
+    Returns
+    -------
+    CompiledMassMatrixSystem
+    """
+    source = generate_mass_matrix_source(system, cache=True, solver=solver)
+    param_names = [s.name for s in system.params]
+    output_names = list(system.outputs)
+    key = repr((source, param_names, output_names))
+    if key in _MM_CACHE:
+        return _MM_CACHE[key]
+    module, path = _import_generated(source)
+    if module is None:
+        source = generate_mass_matrix_source(system, cache=False, solver=solver)
+        namespace: dict = {}
+        exec(compile(source, "<runimpact generated mass-matrix rhs>", "exec"), namespace)
+        funcs = namespace
+    else:
+        funcs = vars(module)
+    n = len(system.q)
+    n_state = 2 * n + len(system.extra) + 1
+    compiled = CompiledMassMatrixSystem(
+        rhs=funcs["rhs"], grf=funcs["grf"], outputs=funcs["outputs"], n_q=n, n_state=n_state,
+        clock=n_state - 1, output_names=output_names, param_names=param_names,
+        spline_header=len(system.params), source=source, path=path)
+    _MM_CACHE[key] = compiled
     return compiled

@@ -1,0 +1,361 @@
+"""Bad inputs and edge cases: each gives a clear error naming the problem, or the right answer.
+
+The cases were found by trying the library as a careless student and as
+hostile input would.  Where a case is legitimate physics (a weak contact
+that lets the body sink), the run is returned with a ``PhysicsWarning`` and
+the reason in ``result.warnings``; the decision is documented in
+:mod:`runimpact.simulate`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import runimpact as ri
+from runimpact.contact import LinearContact
+from runimpact.models import GROUND, Body, Contact, MSDModel, Parameter, Spring
+from runimpact.simulate import MIN_ATOL, PhysicsWarning, SimulationError
+
+G = 9.81
+M, K, V0 = 70.0, 20e3, 0.8
+
+
+def hopping(**params):
+    return ri.model("hopping-1d", **params)
+
+
+def hop_contact_time(m=M, k=K, v0=V0, g=G):
+    """Closed-form stance time of the undamped hopping model [s], from x = v0 = 0 downward."""
+    w = math.sqrt(k / m)
+    # x(t) = g/w^2 (1 - cos wt) + v0/w sin wt; x = 0 again at wt = 2 pi - 2 atan(g / (w v0)) ...
+    # solved numerically here to stay independent of the library's formula.
+    from scipy.optimize import brentq
+    x = lambda t: g / w ** 2 * (1 - math.cos(w * t)) + v0 / w * math.sin(w * t)
+    return brentq(x, 0.5 * math.pi / w, 2 * math.pi / w - 1e-9)
+
+
+# ======================================================================
+# 1. A sweep with a run that cannot start
+# ======================================================================
+@pytest.mark.parametrize("bad", [0, 7, 49])
+def test_sweep_reports_the_run_that_cannot_start_and_keeps_the_others(bad):
+    v = np.full(50, V0)
+    v[bad] = 1e200
+    clean = ri.sweep(hopping(), {"v0": np.full(50, V0)})
+    with pytest.raises(SimulationError, match=rf"1 of 50 runs failed: the run could not start.*"
+                                              rf"\(runs \[{bad}\]\)") as info:
+        ri.sweep(hopping(), {"v0": v})
+    s = info.value.result
+    assert s is not None and s.status[bad] == -4
+    assert "could not start" in s.messages[bad]
+    good = np.arange(50) != bad
+    assert np.all(s.status[good] == 1)                      # took off, not "reached t_end"
+    assert np.allclose(s.peak()[good], clean.peak()[good], rtol=0, atol=0)
+    assert np.isnan(s.peak()[bad])
+    assert s.failed.tolist() == [bad] and s.ok.sum() == 49
+
+
+def test_sweep_errors_option():
+    v = np.array([V0, 1e200, V0])
+    with pytest.warns(RuntimeWarning, match="1 of 3 runs failed"):
+        s = ri.sweep(hopping(), {"v0": v}, errors="warn")
+    assert s.status.tolist() == [1, -4, 1]
+    s2 = ri.sweep(hopping(), {"v0": v}, errors="ignore")
+    assert s2.status.tolist() == [1, -4, 1]
+    with pytest.raises(ValueError, match="errors must be one of"):
+        ri.sweep(hopping(), {"v0": v}, errors="skip")
+
+
+# ======================================================================
+# 2. A contact stiffer than the output grid resolves
+# ======================================================================
+def test_unresolved_stiff_contact_is_an_error_naming_dt():
+    with pytest.raises(SimulationError, match=r"dt = 0.0001 s does not resolve") as info:
+        ri.simulate(hopping(k_ver=1e12))
+    assert info.value.status == -5
+
+
+def test_stiff_contact_resolved_by_a_fine_grid_gives_the_true_peak():
+    k = 1e12
+    r = ri.simulate(hopping(k_ver=k), t_end=1e-3, dt=2e-7)
+    # Undamped spring under gravity: F_max = m g + sqrt((m g)^2 + k m v0^2).
+    f_max = M * G + math.sqrt((M * G) ** 2 + k * M * V0 ** 2)
+    assert r.grf.max() == pytest.approx(f_max, rel=1e-3)
+    assert r.status == 1
+
+
+def test_sweep_marks_unresolved_runs():
+    s = ri.sweep(hopping(), {"k_ver": [K, 1e12]}, errors="ignore")
+    assert s.status.tolist() == [1, -5]
+    assert "does not resolve" in s.messages[1]
+
+
+# ======================================================================
+# 3. Take-off times without stopping at take-off
+# ======================================================================
+@pytest.mark.parametrize("dt", [1e-4, 5e-3])
+def test_takeoff_times_are_located_not_rounded_to_the_grid(dt):
+    tc = hop_contact_time()
+    r = ri.simulate(hopping(), t_end=1.0, dt=dt, stop_at_takeoff=False)
+    assert r.takeoffs[0] == pytest.approx(tc, abs=1e-7)
+    r1 = ri.simulate(hopping(), t_end=1.0, dt=dt)
+    assert r1.takeoffs == [pytest.approx(tc, abs=1e-7)]
+
+
+# ======================================================================
+# 4. Tolerances and initial states that cannot be integrated
+# ======================================================================
+@pytest.mark.parametrize("atol", [1e-200, 1e-30, MIN_ATOL / 2])
+def test_atol_below_the_floor_is_refused(atol):
+    with pytest.raises(ValueError, match=r"atol = .* is below"):
+        ri.simulate(hopping(), atol=atol)
+
+
+def test_rtol_below_double_precision_is_refused():
+    with pytest.raises(ValueError, match=r"rtol = .* is below"):
+        ri.simulate(hopping(), rtol=1e-17)
+
+
+def test_absurd_touchdown_velocity_cannot_start():
+    with pytest.raises(SimulationError, match=r"could not start.*touchdown velocities") as info:
+        ri.simulate(hopping(v0=1e200))
+    assert info.value.status == -4 and info.value.t_reached == 0.0
+
+
+def test_tiny_end_time_integrates():
+    r = ri.simulate(hopping(), t_end=1e-20, dt=1e-21)
+    assert r.status == 0 and r.t[-1] == pytest.approx(1e-20)
+    assert r.x[-1, 0] == pytest.approx(V0 * 1e-20, rel=1e-9)
+
+
+def test_minimum_atol_still_integrates():
+    r = ri.simulate(hopping(), atol=MIN_ATOL, rtol=1e-12)
+    assert r.takeoffs[0] == pytest.approx(hop_contact_time(), abs=1e-9)
+
+
+# ======================================================================
+# 5. Meaningless physics is returned, never silently
+# ======================================================================
+def test_body_sinking_into_the_ground_warns():
+    with pytest.warns(PhysicsWarning, match=r"moved .* m below its touchdown position"):
+        r = ri.simulate(hopping(k_ver=1e-3), t_end=5)
+    assert r.warnings and "check its stiffnesses" in r.warnings[0]
+
+
+def test_plausible_run_has_no_warnings():
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PhysicsWarning)
+        r = ri.simulate(hopping())
+    assert r.warnings == []
+
+
+def test_spring_mass_leg_pointing_up_is_refused():
+    with pytest.raises(ValueError, match=r"parameter 'theta0'.*must be < 1.5708"):
+        ri.simulate("spring-mass-2d", params={"theta0": 3.14})
+
+
+def test_spring_mass_weak_leg_warns():
+    # A weak leg at 2 m/s: the mass vaults over a leg compressed to 39 % of its length.
+    with pytest.warns(PhysicsWarning, match="leg was compressed to 39% of its rest length"):
+        r = ri.simulate("spring-mass-2d", params={"k_leg": 30.0, "vx0": 2.0}, t_end=1.0)
+    assert r.warnings
+
+
+def test_spring_mass_collapsing_onto_its_foot_is_an_error_not_a_nan():
+    # A vertical weak leg: the mass falls onto its foot, where the leg direction is 0/0.
+    with pytest.raises(SimulationError, match=r"not finite .*leg was compressed to 0%"):
+        ri.simulate("spring-mass-2d", params={"k_leg": 100.0, "theta0": 0.0, "vx0": 0.0},
+                    t_end=0.5)
+
+
+# ======================================================================
+# 7. Custom models: names that would merge, springs to the ground
+# ======================================================================
+def _one_body(param_names=("m", "k", "c", "v0", "g"), elements=None):
+    values = {"m": M, "k": K, "c": 0.0, "v0": V0, "g": G}
+    params = tuple(Parameter(n, values.get(n, 1.0), "") for n in param_names)
+    elements = elements or (Contact("F_g", GROUND, "m1", LinearContact({"k": "k", "c": "c"})),)
+    return MSDModel(name="custom", title="custom", parameters=params, citation="", source="",
+                    sketch="", notes=(), bodies=(Body("m1", "m"),), elements=elements,
+                    touchdown_velocity=("v0",))
+
+
+@pytest.mark.parametrize("name", ["x1", "v1", "a1", "t", "F_g"])
+def test_parameter_named_like_a_symbol_of_the_equations_is_refused(name):
+    with pytest.raises(ValueError, match=rf"parameter name\(s\) \['{name}'\] are taken"):
+        _one_body(("m", "k", "c", "v0", "g", name))
+
+
+def test_duplicate_parameter_names_are_refused():
+    with pytest.raises(ValueError, match=r"duplicate parameter name\(s\) \['k'\]"):
+        _one_body(("m", "k", "c", "v0", "g", "k"))
+
+
+def test_spring_to_the_ground_is_part_of_the_ground_reaction():
+    m = _one_body(elements=(Spring("k", GROUND, "m1"),))
+    r = ri.simulate(m, t_end=0.1)
+    assert np.max(r.grf) > 1000
+    assert np.allclose(r.grf, K * r.x[:, 0], rtol=1e-12, atol=1e-9)
+    # The same body on a LinearContact gives the same GRF while in contact.
+    c = ri.simulate(_one_body(), t_end=0.1)
+    n = min(len(c.t), len(r.t)) - 1
+    assert np.allclose(r.grf[:n], c.grf[:n], rtol=1e-9)
+
+
+# ======================================================================
+# 8. Large sweeps, memory, interruption, cache, names and types
+# ======================================================================
+def test_sweep_larger_than_the_memory_limit_is_refused_before_it_starts():
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match=r"would take 2.24 GiB .*split the sweep"):
+        ri.sweep(hopping(), {"v0": np.full(100_000, V0)}, 0.3)
+    assert time.perf_counter() - t0 < 5       # refused before the per-run set-up
+
+
+def test_sweep_progress_is_reported_and_an_interrupt_stops_it_between_chunks():
+    calls = []
+
+    def progress(done, total):
+        calls.append((done, total))
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        ri.sweep(hopping(), {"v0": np.linspace(0.5, 1.0, 2000)}, progress=progress)
+    assert len(calls) == 2 and calls[0][0] < calls[1][0] < 2000 and calls[0][1] == 2000
+    full = []
+    ri.sweep(hopping(), {"v0": np.linspace(0.5, 1.0, 200)}, progress=lambda d, n: full.append(d))
+    assert full[-1] == 200 and full == sorted(full)
+
+
+def test_ctrl_c_stops_a_long_sweep_promptly(tmp_path):
+    script = textwrap.dedent("""
+        import sys, time, numpy as np, runimpact as ri
+        m = ri.model("liu-nigg")
+        ri.sweep(m, {"k1": [6e3, 7e3]})                     # compile first
+        print("ready", flush=True)
+        try:
+            ri.sweep(m, {"k1": np.linspace(1e3, 2e4, 100_000)}, 0.25, dt=1e-3)
+        except KeyboardInterrupt:
+            print("interrupted", time.perf_counter(), flush=True)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "ready"
+    time.sleep(1.5)
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=60)
+    assert out.startswith("interrupted")
+    # Within about a second of Ctrl-C (chunks of about 0.2 s; generous for a loaded machine).
+    assert float(out.split()[1]) - sent < 5.0
+
+
+def test_output_arrays_follow_the_simulated_not_the_requested_duration():
+    r = ri.simulate(hopping(), t_end=1e6)
+    assert r.status == 1 and r.t[-1] < 0.3 and len(r.t) < 3000
+
+
+def test_damaged_kernel_cache_is_rebuilt_with_a_warning(tmp_path):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    code = "import warnings; warnings.simplefilter('always'); import runimpact as ri; " \
+           "print(ri.simulate('hopping-1d').grf.max())"
+    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                           check=True)
+    files = [f for f in tmp_path.rglob("integrate.dopri5*.nbc")]
+    assert files
+    for f in files:
+        f.write_bytes(f.read_bytes()[:50])             # truncated
+    second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert second.returncode == 0, second.stderr
+    assert "could not be loaded" in second.stderr and "recompiled" in second.stderr
+    assert second.stdout == first.stdout
+    third = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                           check=True)
+    assert "could not be loaded" not in third.stderr
+
+
+def test_simulate_takes_a_catalogue_name():
+    assert ri.simulate("hopping-1d").grf.max() == pytest.approx(ri.simulate(hopping()).grf.max())
+    assert ri.sweep("hopping-1d", {"v0": [0.8]}).status.tolist() == [1]
+
+
+@pytest.mark.parametrize("bad", [42, None, {"k": 1}])
+def test_simulate_refuses_what_is_not_a_model(bad):
+    with pytest.raises(TypeError, match="model must be a model"):
+        ri.simulate(bad)
+
+
+def test_builder_option_of_the_wrong_type_names_the_option():
+    with pytest.raises(ValueError, match=r"model 'hopping-1d' with options \{'mass': 'x'\}: "
+                                         r"parameter 'm' must be a number"):
+        ri.model("hopping-1d", mass="x")
+
+
+def test_unknown_model_name_suggests_the_nearest():
+    with pytest.raises(KeyError, match=r"did you mean 'hopping-1d'\?"):
+        ri.model("hoping-1d")
+
+
+def test_unknown_parameter_suggests_the_nearest():
+    with pytest.raises(ValueError, match=r"did you mean 'k_ver' for 'kver'\?"):
+        ri.model("hopping-1d").with_params(kver=1e4)
+    with pytest.raises(ValueError, match=r"no parameter 'kver' \(did you mean 'k_ver'\?\)"):
+        ri.sweep("hopping-1d", {"kver": [1e4]})
+
+
+@pytest.mark.parametrize("kwargs, name, exc", [
+    (dict(t_end="0.3"), "t_end", TypeError),
+    (dict(dt="1e-4"), "dt", TypeError),
+    (dict(max_steps=None), "max_steps", TypeError),
+    (dict(max_steps=10.5), "max_steps", TypeError),
+    (dict(max_steps=0), "max_steps", TypeError),
+    (dict(stop_at_takeoff="yes"), "stop_at_takeoff", TypeError),
+    (dict(rtol=True), "rtol", TypeError),
+])
+def test_settings_of_the_wrong_type_name_the_setting(kwargs, name, exc):
+    with pytest.raises(exc, match=name):
+        ri.simulate(hopping(), **kwargs)
+    with pytest.raises(exc, match=name):
+        ri.sweep(hopping(), {"v0": [V0]}, **kwargs)
+
+
+_values = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True), st.integers(-10, 10),
+    st.sampled_from(["0.1", None, [0.1], b"x"]),
+)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(name=st.sampled_from(["t_end", "dt", "rtol", "atol", "h_max"]), value=_values)
+def test_any_setting_value_gives_a_result_or_an_error_naming_it(name, value):
+    kwargs = {"t_end": 0.3, "dt": 1e-3}
+    kwargs[name] = value
+    try:
+        r = ri.simulate(hopping(), **kwargs)
+    except (TypeError, ValueError) as err:
+        assert name in str(err)
+    except SimulationError as err:
+        # Legal settings the integrator cannot meet (e.g. h_max = 1e-300) say so.
+        assert err.status is not None and err.status < 0
+    else:
+        assert np.all(np.isfinite(r.grf)) and r.status in (0, 1)
+
+
+def test_fit_whose_runs_cannot_start_says_so():
+    from runimpact.fit import fit_grf
+    r = ri.simulate(hopping(), dt=5e-4)
+    with pytest.raises(SimulationError, match=r"fails at the fitted parameters \(v0 = .*check the bounds"):
+        fit_grf(hopping(), r.t, r.grf, {"v0": (0.5, 1e200)}, maxiter=3, popsize=4, seed=0)
