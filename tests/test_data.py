@@ -10,6 +10,7 @@ data, without the files.
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +105,12 @@ def test_subject_and_speed_arguments_are_checked(tmp_path):
         data.load_forces(8, 3.0, path=tmp_path)
     with pytest.raises(ValueError, match="subject"):
         data.load_forces("ABC", 3.5, path=tmp_path)
+    assert data.subject_id(8) == data.subject_id("008") == data.subject_id("rbds008") == "RBDS008"
+    assert data.speed_code(3.5) == data.speed_code("2.5") + 1.0 == 3.5
+    with pytest.raises(ValueError, match="speed must be 2.5, 3.5 or 4.5"):
+        data.speed_code(3.0)
+    with pytest.raises(data.DataNotFoundError, match="RBDS002runT25forces.txt"):
+        data.forces_file(2, 2.5, path=tmp_path)
 
 
 # ---------------------------------------------------------------------------
@@ -193,6 +200,21 @@ def test_subjects_metadata():
     assert s8.footstrike[3.5] == "Rearfoot"
     assert data.subject_info(2).footstrike[2.5] == "Midfoot"
     assert data.subject_info("002").mass == 80.0
+
+
+@needs_rbds
+def test_a_trial_is_read_from_the_directory_given(tmp_path, trial002):
+    # a copy of RBDS002 whose subjects.csv gives another mass: each folder's own trial and mass
+    src = data.data_dir()
+    shutil.copyfile(src / "RBDS002runT25forces.txt", tmp_path / "RBDS002runT25forces.txt")
+    rows = (src / "subjects.csv").read_text(encoding="utf-8").splitlines()
+    rows = [r.replace(",80.0,", ",90.0,") if r.startswith("RBDS002") else r for r in rows]
+    (tmp_path / "subjects.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+    copy = data.load_forces(2, 2.5, path=tmp_path)
+    assert copy.source == data.forces_file(2, 2.5, path=tmp_path) == (tmp_path / "RBDS002runT25forces.txt").resolve()
+    assert trial002.source == (src / "RBDS002runT25forces.txt").resolve()
+    assert copy.mass == 90.0 and trial002.mass == 80.0
+    np.testing.assert_array_equal(copy.fy, trial002.fy)
 
 
 @needs_rbds

@@ -82,6 +82,9 @@ __all__ = [
     "data_dir",
     "subjects",
     "subject_info",
+    "subject_id",
+    "speed_code",
+    "forces_file",
     "load_forces",
     "lowpass",
     "stances",
@@ -340,6 +343,8 @@ class ForceTrial:
         Sampling rate [Hz].
     mass : float
         Body mass of the subject, m [kg].
+    source : pathlib.Path or None
+        The file read (resolved; None for a trial made in memory).
     """
 
     subject: str
@@ -350,6 +355,7 @@ class ForceTrial:
     fz: np.ndarray = field(repr=False)
     fs: float = FORCE_RATE
     mass: float = float("nan")
+    source: Path | None = None
 
     @property
     def body_weight(self) -> float:
@@ -373,6 +379,57 @@ def _read_table(p: Path) -> tuple[list[str], np.ndarray]:
     return header, data
 
 
+def subject_id(subject) -> str:
+    """The canonical identifier of a subject: ``"RBDS008"`` for ``"RBDS008"``, ``"008"`` or ``8``.
+
+    Raises
+    ------
+    ValueError
+        If ``subject`` is not of that form (naming it).
+    """
+    return _subject_id(subject)
+
+
+def speed_code(speed) -> float:
+    """A treadmill speed checked against the data set's 2.5, 3.5 and 4.5 m/s.
+
+    Returns
+    -------
+    float
+        The speed [m/s], exactly 2.5, 3.5 or 4.5.
+
+    Raises
+    ------
+    ValueError
+        For any other speed (naming it).
+    """
+    return int(_speed_code(speed)) / 10.0
+
+
+def forces_file(subject, speed, *, path=None) -> Path:
+    """The force file of a running trial (``RBDSxxxrunTyyforces.txt``), resolved.
+
+    Parameters
+    ----------
+    subject : str or int
+        ``"RBDS008"``, ``"008"`` or ``8``.
+    speed : float
+        Treadmill speed, v [m/s]: 2.5, 3.5 or 4.5.
+    path : str, path-like or None, optional
+        Data directory (see :func:`data_dir`).
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    DataNotFoundError
+        If the directory or the file does not exist.
+    """
+    return _file(f"{_subject_id(subject)}runT{_speed_code(speed)}forces.txt", path).resolve()
+
+
 def load_forces(subject, speed, *, path=None) -> ForceTrial:
     """Read a running trial's ground reaction forces.
 
@@ -389,11 +446,12 @@ def load_forces(subject, speed, *, path=None) -> ForceTrial:
     -------
     ForceTrial
         Raw forces [N] at 300 Hz, time [s] from the first sample, the
-        subject's mass [kg] from ``subjects.csv``.
+        subject's mass [kg] from ``subjects.csv`` of the same directory,
+        and the file read (``source``).
     """
     sid = _subject_id(subject)
     code = _speed_code(speed)
-    p = _file(f"{sid}runT{code}forces.txt", path)
+    p = forces_file(sid, speed, path=path)
     header, d = _read_table(p)
     if header[: len(_FORCE_HEADER)] != _FORCE_HEADER:
         raise ValueError(f"{p.name}: unexpected header {header!r}, expected {_FORCE_HEADER!r}")
@@ -413,6 +471,7 @@ def load_forces(subject, speed, *, path=None) -> ForceTrial:
         fz=d[:, 3].copy(),
         fs=FORCE_RATE,
         mass=mass,
+        source=p,
     )
 
 

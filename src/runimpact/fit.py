@@ -49,6 +49,22 @@ far above any working model) and is recorded; :attr:`FitResult.n_failed`
 counts them and :attr:`FitResult.failures` lists them (parameters, status,
 message).
 
+Parameters at a bound
+---------------------
+A free parameter whose fitted value ends within 0.1 % of its bound range
+from a bound is *at the bound*: the bound, not the data, may be what
+decides its value.  :func:`fit_grf` then issues a :class:`FitBoundWarning`
+naming each such parameter, its value and the bound; the result lists them
+in :attr:`FitResult.at_bound` (and which bound in
+:attr:`FitResult.bound_sides`), and its :meth:`FitResult.summary` (its
+``str``) and :attr:`FitResult.message` say so.  ``success`` keeps its
+meaning (the searches converged and the solution's simulation did not
+fail): an optimum on a bound is a correct answer to the bounded problem,
+and some bounds are physical limits (a damping coefficient of 0), where
+the value is the answer.  Whether a search bound limits the fit is the
+caller's judgement, which the warning asks for: test
+``res.success and not res.at_bound`` for an interior optimum.
+
 Example
 -------
 Fit the foot's touchdown velocity [m/s] and the spring k1 [N/m] of the
@@ -68,6 +84,7 @@ from __future__ import annotations
 import math
 import multiprocessing
 import time
+import warnings
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Callable, Mapping, Sequence
@@ -81,6 +98,7 @@ from .simulate import SimulationError, simulate, sweep
 
 __all__ = [
     "METHODS",
+    "FitBoundWarning",
     "FitResult",
     "GRFObjective",
     "CrossValidation",
@@ -91,6 +109,8 @@ __all__ = [
     "process",
     "model_view",
     "FILTER_PAD",
+    "BOUND_TOLERANCE",
+    "bounds_reached",
 ]
 
 #: Search methods of :func:`fit_grf`.
@@ -99,6 +119,19 @@ METHODS = ("differential_evolution", "least_squares")
 #: Largest number of failed evaluations kept in :attr:`FitResult.failures`
 #: (all of them are counted in :attr:`FitResult.n_failed`).
 MAX_FAILURES_KEPT = 1000
+
+#: A fitted parameter is at a bound when it lies within this fraction of its
+#: bound range from the bound.
+BOUND_TOLERANCE = 1e-3
+
+
+class FitBoundWarning(UserWarning):
+    """A fitted parameter ended at a bound of its search range.
+
+    The message names each such parameter, its fitted value and the bound
+    [SI units].  The fit is not wrong, but its value may be set by the
+    bound rather than by the data (see :attr:`FitResult.at_bound`).
+    """
 
 
 # ---------------------------------------------------------------------------
@@ -196,30 +229,18 @@ def _sweep_chunk(args):
 
 
 def _safe_sweep(model, params, t_end, settings):
-    """One sweep; failed runs are re-identified and the others re-run.
+    """One sweep in which a failed run is recorded, not raised.
 
-    Returns (t, grf (runs x m, NaN-padded), n_valid, status, nfev_total).
+    Returns (t, grf (runs x m, NaN-padded; NaN for a failed run), n_valid,
+    status, nfev_total).
     """
-    runs = len(next(iter(params.values())))
-    try:
-        sw = sweep(model, params, t_end, **settings)
-        return sw.t, sw.grf, sw.n_valid, sw.status, int(sw.nfev.sum())
-    except SimulationError as err:
-        status = np.asarray(err.status if err.status is not None else np.full(runs, -9), dtype=np.int64)
-    ok = np.flatnonzero(status >= 0)
-    n_grid = int(np.floor(t_end / settings["dt"] + 1e-9)) + 1
-    t = np.arange(n_grid) * settings["dt"]
-    grf = np.full((runs, n_grid), np.nan)
-    n_valid = np.zeros(runs, dtype=np.int64)
-    nfev = 0
-    if ok.size:
-        sub = {k: np.asarray(v)[ok] for k, v in params.items()}
-        sw = sweep(model, sub, t_end, **settings)
-        grf[ok] = sw.grf
-        n_valid[ok] = sw.n_valid
-        status[ok] = sw.status
-        nfev = int(sw.nfev.sum())
-    return t, grf, n_valid, status, nfev
+    sw = sweep(model, params, t_end, errors="ignore", **settings)
+    grf = sw.grf
+    failed = sw.status < 0
+    if failed.any():
+        grf = grf.copy()
+        grf[failed] = np.nan        # a failed run's partial curve is never scored
+    return sw.t, grf, np.where(failed, 0, sw.n_valid), sw.status, int(sw.nfev.sum())
 
 
 def onset(t, g, threshold: float):
@@ -732,7 +753,9 @@ class FitResult:
         The failed evaluations (at most :data:`MAX_FAILURES_KEPT`).
     success : bool
         Whether the search converged (global stage and polish) and the
-        solution's simulation did not fail.
+        solution's simulation did not fail.  It stays True when parameters
+        end at a bound (the bounded problem is solved; see ``at_bound``):
+        an interior optimum is ``success and not at_bound``.
     message : str
         The optimisers' messages.
     history : list of dict
@@ -749,7 +772,10 @@ class FitResult:
         The bounds, name -> (low, high) [SI units].
     at_bound : list of str
         Free parameters whose fitted value lies within 0.1 % of the bound
-        range from a bound (the bound may be limiting the fit).
+        range from a bound (the bound may be limiting the fit; a
+        :class:`FitBoundWarning` was issued).
+    bound_sides : dict
+        Parameter of ``at_bound`` -> ``"lower"`` or ``"upper"``.
     """
 
     params: dict
@@ -774,6 +800,45 @@ class FitResult:
     elapsed: float = float("nan")
     free: dict = field(default_factory=dict)
     at_bound: list = field(default_factory=list)
+    bound_sides: dict = field(default_factory=dict)
+
+    def bound_report(self) -> str:
+        """The parameters at a bound, in words (``""`` if none).
+
+        E.g. ``"k1 = 1e+05 at its upper bound 1e+05"`` [SI units].
+        """
+        return _bound_report(self.params, self.free, self.at_bound, self.bound_sides)
+
+    def summary(self) -> str:
+        """A plain-text summary: outcome, errors, parameters, bounds reached.
+
+        Returns
+        -------
+        str
+            Several lines; the first says whether the search converged and
+            whether any parameter ended at a bound.
+        """
+        if not self.success:
+            head = "fit did NOT converge"
+        elif self.at_bound:
+            head = "fit converged, but with parameter(s) at a bound"
+        else:
+            head = "fit converged, all parameters inside their bounds"
+        lines = [f"{head} ({self.method}, seed {self.seed}, {self.elapsed:.1f} s)",
+                 f"cost {self.cost:.4g} N; RMS {self.rmse:.4g} N = {self.rmse_bw:.4g} BW; "
+                 f"{self.nfev} simulations, {self.n_failed} failed"]
+        for k, v in self.params.items():
+            lo, hi = self.free.get(k, (math.nan, math.nan))
+            mark = f"  <- at its {self.bound_sides.get(k, '')} bound" if k in self.at_bound else ""
+            lines.append(f"  {k} = {v:.6g}  [{lo:.4g}, {hi:.4g}]{mark}")
+        if self.at_bound:
+            lines.append(f"AT A BOUND: {self.bound_report()} (the bound, not the data, may set "
+                         f"{'its' if len(self.at_bound) == 1 else 'their'} value)")
+        lines.append(f"message: {self.message}")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.summary()
 
     def as_dict(self) -> dict:
         """JSON-friendly summary (parameters, errors, counts; no curves)."""
@@ -783,7 +848,46 @@ class FitResult:
                 "method": self.method, "seed": self.seed, "body_weight": self.body_weight,
                 "free": {k: list(v) for k, v in self.free.items()},
                 "stance_time": self.stance_time, "t_offset": self.t_offset,
-                "at_bound": list(self.at_bound), "elapsed": self.elapsed}
+                "at_bound": list(self.at_bound), "bound_sides": dict(self.bound_sides),
+                "elapsed": self.elapsed}
+
+
+def _bound_report(params, free, at_bound, sides) -> str:
+    parts = []
+    for k in at_bound:
+        side = sides.get(k, "")
+        lo, hi = free.get(k, (math.nan, math.nan))
+        b = lo if side == "lower" else hi
+        parts.append(f"{k} = {params[k]:.4g} at its {side} bound {b:.4g}")
+    return "; ".join(parts)
+
+
+def bounds_reached(params: Mapping[str, float], free: Mapping[str, tuple],
+                   tol: float = BOUND_TOLERANCE) -> dict:
+    """Free parameters within ``tol`` of their bound range from a bound.
+
+    Parameters
+    ----------
+    params : mapping
+        Parameter name -> value [SI units].
+    free : mapping
+        Parameter name -> ``(low, high)`` [SI units].
+    tol : float, optional
+        Fraction of the bound range (default :data:`BOUND_TOLERANCE`).
+
+    Returns
+    -------
+    dict
+        Name -> ``"lower"`` or ``"upper"``, in the order of ``free``.
+    """
+    out = {}
+    for k, (lo, hi) in free.items():
+        v = float(params[k])
+        if v - lo < tol * (hi - lo):
+            out[k] = "lower"
+        elif hi - v < tol * (hi - lo):
+            out[k] = "upper"
+    return out
 
 
 def _polish(obj, u0, *, max_nfev, diff_step, ftol, xtol):
@@ -898,6 +1002,12 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
         unknown method.
     runimpact.SimulationError
         If the model fails at the fitted parameters themselves.
+
+    Warns
+    -----
+    FitBoundWarning
+        If a fitted parameter ends at a bound (within 0.1 % of its range);
+        the message names the parameter(s), value(s) and bound(s).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -953,14 +1063,24 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
     obj.stage = "final"
     err = obj.errors(x)
     if err["failed"]:
-        raise SimulationError(f"the model fails at the fitted parameters {dict(zip(obj.names, x))}")
+        where = ", ".join(f"{n} = {float(v):.6g}" for n, v in zip(obj.names, x))
+        raise SimulationError(f"the model fails at the fitted parameters ({where}): every run of "
+                              f"the search may have failed; check the bounds")
     over = {k: float(np.asarray(v).ravel()[0]) for k, v in obj.overrides(x).items()}
     fitted = model.with_params(**over)
     tc, fc, t_offset, run = model_view(fitted, obj.t_end, lowpass=obj.lowpass, align=obj.align,
                                        **obj.settings_for_simulate())
     stance = run.stance_time if run.status == 1 else None
     params = {k: float(v) for k, v in zip(obj.names, x)}
-    at_bound = [k for k, ui in zip(obj.names, u) if ui < 1e-3 or ui > 1 - 1e-3]
+    free_bounds = {k: (float(a), float(b)) for k, a, b in zip(obj.names, obj.lower, obj.upper)}
+    sides = bounds_reached(params, free_bounds)
+    at_bound = list(sides)
+    if at_bound:
+        report = _bound_report(params, free_bounds, at_bound, sides)
+        messages.append(f"at a bound: {report}")
+        warnings.warn(f"fit_grf: {len(at_bound)} fitted parameter(s) at a bound: {report}; the bound, "
+                      f"not the data, may set the value (widen the bounds, or accept a physical "
+                      f"limit)", FitBoundWarning, stacklevel=2)
     return FitResult(
         params=params, overrides=over, model=fitted, cost=err["cost"],
         rmse=err["rmse"], rmse_bw=err["rmse"] / obj.body_weight, rmse_per_curve=err["rmse_per_curve"],
@@ -968,8 +1088,7 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
         failures=list(obj.failures), success=bool(ok), message="; ".join(messages),
         history=list(obj.history), method=method, seed=seed, body_weight=obj.body_weight,
         elapsed=time.perf_counter() - start,
-        free={k: (float(a), float(b)) for k, a, b in zip(obj.names, obj.lower, obj.upper)},
-        at_bound=at_bound)
+        free=free_bounds, at_bound=at_bound, bound_sides=sides)
 
 
 # ---------------------------------------------------------------------------

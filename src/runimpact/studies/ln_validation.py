@@ -1,16 +1,24 @@
-"""Validating the Liu--Nigg (LN) model against a real runner (RBDS008, 3.5 m/s).
+"""Validating the Liu--Nigg (LN) model against a real runner.
 
 The computations of the chapter "Validating the Liu--Nigg model against real
 runners".  The four-body LN model (catalogue ``"liu-nigg"``; Liu & Nigg
 2000) is fitted with :func:`runimpact.fit.fit_grf` to the measured vertical
-ground reaction force of the rearfoot striker RBDS008 running at 3.5 m/s on
-an instrumented treadmill (real data of the RBDS data set, Fukuchi, Fukuchi
-& Duarte 2017), on some steps, and judged on steps not used in the fit.
+ground reaction force of a runner on an instrumented treadmill (real data
+of the RBDS data set, Fukuchi, Fukuchi & Duarte 2017), on some steps, and
+judged on steps not used in the fit.
+
+Every study here is a function of its runner: a :class:`Runner` read by
+:func:`runner` (subject, speed and data directory), passed explicitly to
+:func:`validate`, :func:`evaluate`, :func:`reference`,
+:func:`stance_features`, :func:`published_errors`, :func:`ln_runner` and
+:class:`ValidationExplorer`.  There is no default runner; the chapter
+chooses RBDS008 (rearfoot striker, 69 kg) at 3.5 m/s, and the stored
+reference fits (:data:`REFERENCE_FILE`) are of that runner and say so.
 
 What is fixed
 -------------
 - The four masses keep the LN proportions (6.15 : 6.00 : 12.58 : 50.34 of
-  75.07 kg) scaled to the runner's body mass (69 kg; :func:`ln_runner`).
+  75.07 kg) scaled to the runner's body mass (:func:`ln_runner`).
 - The form of the shoe law ``F = A_c (a x^b + c x^d v^e)`` with ``A_c = 2``,
   ``e = 1`` and the hard shoe's exponents ``b = 1.38``, ``d = 0.75``; the
   springs and dampers not listed as free below (``k2 = 6 kN/m``,
@@ -26,7 +34,7 @@ Free parameter sets (:data:`FREE_SETS`)
     couplings ``k1`` and ``k3`` (lower to upper body), ``k45 = k4 + k5`` and
     ``c4`` (upper rigid to upper wobbling mass).  These are the quantities
     that differ between LN's generic 75 kg runner in a laboratory shoe and
-    this runner in his own shoes, and that a force curve can inform: the
+    a runner in his own shoes, and that a force curve can inform: the
     landing momentum, the shoe's stiffness and damping, the stiffness of the
     leg and of the body above it.
 ``"shoe"``
@@ -39,7 +47,7 @@ Free parameter sets (:data:`FREE_SETS`)
 ``"ballistic"``
     ``"main"`` with the upper-body touchdown velocity fixed at the value a
     ballistic flight implies, ``g t_f / 2`` from the measured flight time
-    ``t_f``.
+    ``t_f`` of the runner the set is applied to (:attr:`Runner.v_ballistic`).
 
 Splits (:data:`SPLITS`)
 -----------------------
@@ -53,11 +61,16 @@ Reference fits
 --------------
 A full set of fits (every free set on every split, three seeds each) takes
 a minute or two; :func:`write_reference_fits` stores their parameters and
-errors in ``ln_validation_fits.json`` next to this module (a few kB).  The
-chapter re-evaluates stored parameters (:func:`reference`, one simulation
-each) and re-runs the main fit to check that it reproduces the stored one.
-Regenerate the file after changing the model, the data processing or
-:data:`FIT_SETTINGS`: ``python -m runimpact.studies.ln_validation``.
+errors in ``ln_validation_fits.json`` next to this module (a few kB),
+together with the runner they were fitted to (subject, speed, mass, number
+of steps, mean contact time; :func:`runner_identity`).  The stored file
+holds RBDS008 at 3.5 m/s, the chapter's runner.  The chapter re-evaluates
+stored parameters (:func:`reference`, one simulation each; it refuses a
+runner other than the file's) and re-runs the main fit to check that it
+reproduces the stored one.  Regenerate the file after changing the model,
+the data processing or :data:`FIT_SETTINGS`:
+``python -m runimpact.studies.ln_validation [SUBJECT SPEED]`` (default: the
+runner the file records).
 
 References
 ----------
@@ -84,16 +97,16 @@ from ..constants import G
 from ..simulate import simulate, sweep
 
 __all__ = [
-    "SUBJECT",
-    "SPEED",
     "THRESHOLD",
     "CUTOFF",
     "LN_MASS_NAMES",
     "FREE_SETS",
     "SPLITS",
     "FIT_SETTINGS",
+    "MIN_STEPS",
     "Runner",
     "runner",
+    "runner_identity",
     "ln_runner",
     "published_model",
     "transform",
@@ -105,6 +118,7 @@ __all__ = [
     "evaluate",
     "write_reference_fits",
     "reference_fits",
+    "check_stored_runner",
     "best_stored",
     "reference",
     "features",
@@ -116,9 +130,6 @@ __all__ = [
     "ValidationExplorer",
 ]
 
-#: Subject and treadmill speed [m/s] of the validation.
-SUBJECT = "RBDS008"
-SPEED = 3.5
 #: Force threshold of stance detection [N] (:func:`runimpact.data.stances`).
 THRESHOLD = 50.0
 #: Low-pass cutoff of the measured forces [Hz] (:func:`runimpact.data.stances`).
@@ -133,7 +144,8 @@ LN_MASS_NAMES = ("m1", "m2", "m3", "m4")
 FIT_SETTINGS = {"popsize": 12, "maxiter": 300, "tol": 1e-3, "seed": 0, "target": "mean",
                 "h_max": 2e-3, "lowpass": CUTOFF, "align": THRESHOLD}
 
-#: Stored reference fits (:func:`write_reference_fits`, :func:`reference_fits`).
+#: Stored reference fits (:func:`write_reference_fits`, :func:`reference_fits`);
+#: the file records the runner they belong to (RBDS008 at 3.5 m/s).
 REFERENCE_FILE = Path(__file__).with_name("ln_validation_fits.json")
 
 #: Free parameter sets: name -> (description, {free parameter: (low, high)} in SI units).
@@ -175,9 +187,13 @@ _K4_SHARE = 10.0 / 28.0     # LN: k4 = 10, k5 = 18 kN/m, in parallel
 # ---------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Runner:
     """The measured runner: steps and summary values (real data).
+
+    Made by :func:`runner`.  Two runners are equal only if they are the
+    same object (:func:`runner` returns the cached one for the same data);
+    compare :func:`runner_identity` to ask whether they are the same trial.
 
     Attributes
     ----------
@@ -195,6 +211,8 @@ class Runner:
     v_ballistic : float
         Vertical touchdown velocity of a ballistic flight of that duration,
         g t_f / 2 [m/s], downward.
+    path : pathlib.Path or None
+        Data directory the trial was read from (resolved).
     """
 
     subject: str
@@ -204,6 +222,7 @@ class Runner:
     steps: list = field(repr=False)
     flight_time: float
     v_ballistic: float
+    path: Path | None = None
 
     @property
     def contact_time(self) -> float:
@@ -230,35 +249,118 @@ class Runner:
         return mc.x / 100.0 * mc.contact_time, mc.mean, mc.sd
 
 
-@functools.lru_cache(maxsize=4)
-def runner(subject: str = SUBJECT, speed: float = SPEED) -> Runner:
-    """Load the runner's stance phases (real data, RBDS; cached).
+#: Fewest stance phases a trial must give (two per half of a split).
+MIN_STEPS = 4
+
+
+def runner(subject, speed, *, path=None) -> Runner:
+    """Load a runner's stance phases (real data, RBDS; cached).
+
+    The trial is read with :func:`runimpact.data.load_forces`, filtered at
+    :data:`CUTOFF` and cut at :data:`THRESHOLD` (:func:`runimpact.data.stances`).
+    Runners are cached by the resolved data directory, subject and speed
+    (and the size and modification time of the files read), so the same
+    subject in two directories gives two runners, and a changed file is
+    read again.
 
     Parameters
     ----------
-    subject : str, optional
-        RBDS subject.
-    speed : float, optional
-        Treadmill speed [m/s].
+    subject : str or int
+        RBDS subject, e.g. ``"RBDS008"``, ``"008"`` or ``8``.
+    speed : float
+        Treadmill speed [m/s]: 2.5, 3.5 or 4.5.
+    path : str, path-like or None, optional
+        Data directory (see :func:`runimpact.data.data_dir`; default
+        ``$RUNIMPACT_DATA``, else ``../shared/data/rbds``).
 
     Returns
     -------
     Runner
+
+    Raises
+    ------
+    runimpact.data.DataNotFoundError
+        If the directory or the trial's files are missing.
+    ValueError
+        For a bad subject or speed, or a trial with fewer than
+        :data:`MIN_STEPS` complete stance phases.
     """
-    trial = data.load_forces(subject, speed)
-    steps = data.stances(trial, threshold=THRESHOLD)
-    tf = float(np.mean([s.flight_time for s in steps if s.flight_time is not None]))
+    sid = data.subject_id(subject)
+    v = data.speed_code(speed)
+    folder = data.data_dir(path)
+    forces = data.forces_file(sid, v, path=folder)
+    stamp = tuple(_stamp(f) for f in (forces, folder / "subjects.csv"))
+    return _load_runner(str(folder), sid, v, stamp)
+
+
+def _stamp(p: Path):
+    try:
+        st = p.stat()
+    except OSError:
+        return None
+    return (st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=8)
+def _load_runner(folder: str, sid: str, speed: float, stamp) -> Runner:
+    trial = data.load_forces(sid, speed, path=folder)
+    steps = data.stances(trial, threshold=THRESHOLD, cutoff=CUTOFF)
+    flights = [s.flight_time for s in steps if s.flight_time is not None]
+    if len(steps) < MIN_STEPS:
+        raise ValueError(f"{sid} at {speed} m/s ({trial.source}): {len(steps)} complete stance "
+                         f"phase(s) above {THRESHOLD} N; the validation needs at least {MIN_STEPS}")
+    tf = float(np.mean(flights))
     return Runner(subject=trial.subject, speed=trial.speed, mass=trial.mass,
-                  body_weight=trial.body_weight, steps=steps, flight_time=tf, v_ballistic=G * tf / 2.0)
+                  body_weight=trial.body_weight, steps=steps, flight_time=tf, v_ballistic=G * tf / 2.0,
+                  path=Path(folder))
 
 
-def ln_runner(mass: float | None = None, shoe: str = "hard", **overrides):
+def _check_runner(runner, name: str = "runner") -> "Runner":
+    if not isinstance(runner, Runner):
+        raise TypeError(f"{name} must be a Runner (runimpact.studies.ln_validation.runner(subject, "
+                        f"speed, path=...)); there is no default runner; got {runner!r}")
+    return runner
+
+
+def runner_identity(runner: Runner) -> dict:
+    """What identifies a runner's trial: subject, speed [m/s], mass [kg], steps, contact time [s].
+
+    Stored with the reference fits (:func:`write_reference_fits`) and
+    checked by :func:`check_stored_runner`.  The data directory is not part
+    of it (the same trial may be read from two places).
+
+    Returns
+    -------
+    dict
+        ``subject``, ``speed`` [m/s], ``mass`` [kg], ``n_steps`` and
+        ``contact_time`` (mean, [s], rounded to 0.1 ms).
+    """
+    r = _check_runner(runner)
+    return {"subject": r.subject, "speed": float(r.speed), "mass": float(r.mass),
+            "n_steps": len(r.steps), "contact_time": round(r.contact_time, 4)}
+
+
+def _body_mass(runner) -> float:
+    """The body mass [kg] of a Runner, or a mass given in kg, checked."""
+    if isinstance(runner, Runner):
+        mass = runner.mass
+    elif isinstance(runner, (int, float, np.integer, np.floating)) and not isinstance(runner, bool):
+        mass = float(runner)
+    else:
+        raise TypeError(f"runner must be a Runner (runimpact.studies.ln_validation.runner(...)) or a "
+                        f"body mass in kg; there is no default runner; got {runner!r}")
+    if not (math.isfinite(mass) and mass > 0):
+        raise ValueError(f"the runner's mass must be a positive number of kg, got {mass!r}")
+    return float(mass)
+
+
+def ln_runner(runner, shoe: str = "hard", **overrides):
     """The LN model with its masses scaled to a runner's body mass.
 
     Parameters
     ----------
-    mass : float, optional
-        Body mass [kg]; default the runner's (:func:`runner`).
+    runner : Runner or float
+        The runner whose body mass [kg] the masses add up to, or that mass.
     shoe : {"hard", "soft"}, optional
         LN shoe whose exponents are used.
     **overrides
@@ -267,20 +369,31 @@ def ln_runner(mass: float | None = None, shoe: str = "hard", **overrides):
     Returns
     -------
     runimpact.models.MSDModel
-        ``m1 .. m4`` in LN's proportions, summing to ``mass``.
+        ``m1 .. m4`` in LN's proportions, summing to the runner's mass.
+
+    Raises
+    ------
+    TypeError
+        If ``runner`` is neither a :class:`Runner` nor a number.
+    ValueError
+        If the mass is not a positive finite number.
     """
-    mass = runner().mass if mass is None else float(mass)
-    if not (math.isfinite(mass) and mass > 0):
-        raise ValueError(f"mass must be a positive number of kg, got {mass!r}")
+    mass = _body_mass(runner)
     ln = model("liu-nigg", shoe=shoe)
     total = sum(ln.params[n] for n in LN_MASS_NAMES)
     masses = {n: ln.params[n] * mass / total for n in LN_MASS_NAMES}
     return ln.with_params(**{**masses, **overrides})
 
 
-def published_model(mass: float | None = None):
-    """The LN model as published (hard shoe, 0.6 m/s), masses scaled to ``mass`` [kg]."""
-    return ln_runner(mass)
+def published_model(runner):
+    """The LN model as published (hard shoe, 0.6 m/s), masses scaled to a runner.
+
+    Parameters
+    ----------
+    runner : Runner or float
+        The runner (or its body mass [kg]), as in :func:`ln_runner`.
+    """
+    return ln_runner(runner)
 
 
 def transform(values: Mapping[str, np.ndarray], v_up: float | None = None) -> dict:
@@ -323,8 +436,17 @@ def transform(values: Mapping[str, np.ndarray], v_up: float | None = None) -> di
     return out
 
 
-def free_set(name: str):
+def free_set(name: str, runner: Runner | None = None):
     """Bounds and transform of a free parameter set (:data:`FREE_SETS`).
+
+    Parameters
+    ----------
+    name : str
+        A :data:`FREE_SETS` key.
+    runner : Runner, optional
+        The runner the set is applied to; required by ``"ballistic"``,
+        whose upper-body touchdown velocity is the runner's
+        :attr:`Runner.v_ballistic` (the other sets do not depend on it).
 
     Returns
     -------
@@ -336,24 +458,33 @@ def free_set(name: str):
     if name not in FREE_SETS:
         raise ValueError(f"free set must be one of {sorted(FREE_SETS)}, got {name!r}")
     free = dict(FREE_SETS[name][1])
-    v_up = runner().v_ballistic if name == "ballistic" else None
+    v_up = None
+    if name == "ballistic":
+        if runner is None:
+            raise ValueError("free set 'ballistic' fixes v_up at the runner's ballistic touchdown "
+                             "velocity g t_f / 2: give the runner (free_set('ballistic', runner))")
+        v_up = _check_runner(runner).v_ballistic
+    elif runner is not None:
+        _check_runner(runner)
     return free, functools.partial(transform, v_up=v_up)
 
 
-def split_indices(split: str, n: int | None = None):
+def split_indices(split: str, n: int):
     """Training and held-out step indices of a split (:data:`SPLITS`).
 
     Parameters
     ----------
     split : {"halves", "feet"}
-    n : int, optional
-        Number of steps (default: the runner's).
+    n : int
+        Number of steps (e.g. ``len(runner.steps)``), at least 2.
 
     Returns
     -------
     train, test : numpy.ndarray of int
     """
-    n = len(runner().steps) if n is None else int(n)
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise ValueError(f"n must be the number of steps, an integer >= 2, got {n!r}")
+    n = int(n)
     idx = np.arange(n)
     if split == "halves":
         return idx[: n // 2], idx[n // 2:]
@@ -441,11 +572,24 @@ def features(t, f, body_weight: float, *, levels=None, t_ref: float | None = Non
     return out
 
 
-def stance_features(which=None, **kwargs) -> dict:
-    """:func:`features` of measured steps: name -> array over the steps (kwargs passed on).
+def stance_features(runner: Runner, which=None, **kwargs) -> dict:
+    """:func:`features` of a runner's measured steps: name -> array over the steps.
 
-    ``transient_kind`` is an array of strings, the others of floats."""
-    r = runner()
+    Parameters
+    ----------
+    runner : Runner
+    which : sequence of int, optional
+        Steps (default all).
+    **kwargs
+        Passed to :func:`features` (``levels`` [N], ``t_ref`` [s], ...).
+
+    Returns
+    -------
+    dict
+        ``transient_kind`` is an array of strings, the others of floats
+        (units as :func:`features`).
+    """
+    r = _check_runner(runner)
     steps = r.steps if which is None else [r.steps[i] for i in which]
     rows = [features(s.t, s.f, r.body_weight, **kwargs) for s in steps]
     return {k: np.array([row[k] for row in rows]) for k in rows[0]}
@@ -550,7 +694,10 @@ class Validation:
     fit : runimpact.fit.FitResult or None
         The fit (None for stored parameters).
     at_bound : list of str
-        Free parameters at a bound of :data:`FREE_SETS`.
+        Free parameters at a bound of :data:`FREE_SETS` (within 0.1 % of
+        the range; :func:`runimpact.fit.bounds_reached`).
+    runner : Runner or None
+        The runner whose steps were fitted.
     """
 
     free_set: str
@@ -569,6 +716,21 @@ class Validation:
     seed: int | None = None
     fit: fit.FitResult | None = None
     at_bound: list = field(default_factory=list)
+    runner: Runner | None = field(default=None, repr=False)
+
+    def training_mean(self):
+        """The fit's target: the mean of the training steps on an absolute time base.
+
+        Returns
+        -------
+        t : numpy.ndarray
+            Time from the 50 N crossing [s], step 1/300 s.
+        f : numpy.ndarray
+            Mean force [N] (each step 0 after its take-off).
+        """
+        if self.runner is None:
+            raise ValueError("this Validation does not know its runner")
+        return _training_mean(self.runner, self.train)
 
     def summary(self) -> dict:
         """Mean and SD (ddof=1) [BW] of the train, held-out, baseline and published errors."""
@@ -578,26 +740,36 @@ class Validation:
                 "baseline": ms(self.baseline_rmse_bw), "published": ms(self.published_test_rmse_bw)}
 
 
-def published_errors(which, t_end: float = 0.3) -> np.ndarray:
-    """Per-step RMS error [BW] of the as-published LN model on steps ``which``.
+def published_errors(runner: Runner, which, t_end: float = 0.3) -> np.ndarray:
+    """Per-step RMS error [BW] of the as-published LN model on a runner's steps ``which``.
 
-    The model curve is processed as in the fits (:func:`model_curve`)."""
-    r = runner()
-    t, f = model_curve(published_model(), t_end)
+    The model's masses are scaled to the runner's (:func:`published_model`)
+    and its curve is processed as in the fits (:func:`model_curve`),
+    simulated to ``t_end`` [s]."""
+    r = _check_runner(runner)
+    t, f = model_curve(published_model(r), t_end)
     return np.array([fit.curve_rmse(r.steps[i].t, r.steps[i].f, t, f)
                      for i in which]) / r.body_weight
 
 
-def _training_mean(train):
-    r = runner()
+def _training_mean(runner, train):
+    r = _check_runner(runner)
     return fit._mean_curve([(r.steps[i].t, r.steps[i].f) for i in train], 1.0 / 300.0)
 
 
-def validate(free: str = "main", split: str = "halves", **fit_kwargs) -> Validation:
-    """Fit a free set of the LN model on a split of RBDS008's steps.
+def validate(runner: Runner, free: str = "main", split: str = "halves", **fit_kwargs) -> Validation:
+    """Fit a free set of the LN model on a split of a runner's steps.
+
+    The model's masses are the runner's (:func:`ln_runner`); the
+    ``"ballistic"`` set uses the runner's ballistic touchdown velocity.
+    A fit with parameters at a bound warns
+    (:class:`runimpact.fit.FitBoundWarning`) and lists them in
+    ``at_bound``.
 
     Parameters
     ----------
+    runner : Runner
+        The runner (:func:`runner`).
     free : str, optional
         Free parameter set (:data:`FREE_SETS`).
     split : str, optional
@@ -610,27 +782,29 @@ def validate(free: str = "main", split: str = "halves", **fit_kwargs) -> Validat
     -------
     Validation
     """
-    r = runner()
-    bounds, tf = free_set(free)
-    train, test = split_indices(split)
+    r = _check_runner(runner)
+    bounds, tf = free_set(free, r)
+    train, test = split_indices(split, len(r.steps))
     kw = {**FIT_SETTINGS, **fit_kwargs}
-    cv = fit.cross_validate(ln_runner(), r.steps, bounds, train=train, test=test, transform=tf,
+    cv = fit.cross_validate(ln_runner(r), r.steps, bounds, train=train, test=test, transform=tf,
                             body_weight=r.body_weight, **kw)
     return Validation(free_set=free, split=split, params=dict(cv.fit.params), model=cv.fit.model,
                       curve=cv.fit.curve, cost=cv.fit.cost, train=train, test=test,
                       train_rmse_bw=cv.train_rmse_bw, test_rmse_bw=cv.test_rmse_bw,
                       baseline_rmse_bw=cv.baseline_rmse_bw,
-                      published_test_rmse_bw=published_errors(test), t_offset=cv.fit.t_offset,
+                      published_test_rmse_bw=published_errors(r, test), t_offset=cv.fit.t_offset,
                       seed=kw.get("seed"),
-                      fit=cv.fit, at_bound=list(cv.fit.at_bound))
+                      fit=cv.fit, at_bound=list(cv.fit.at_bound), runner=r)
 
 
-def evaluate(free: str, split: str, params: Mapping[str, float], *, seed: int | None = None,
-             dt: float = 5e-4) -> Validation:
-    """The errors of stored fitted parameters, computed as :func:`validate` does.
+def evaluate(runner: Runner, free: str, split: str, params: Mapping[str, float], *,
+             seed: int | None = None, dt: float = 5e-4, settings: Mapping | None = None) -> Validation:
+    """The errors of fitted parameters on a runner, computed as :func:`validate` does.
 
     Parameters
     ----------
+    runner : Runner
+        The runner (:func:`runner`).
     free, split : str
         Free set and split the parameters were fitted with.
     params : mapping
@@ -639,36 +813,39 @@ def evaluate(free: str, split: str, params: Mapping[str, float], *, seed: int | 
         Seed of the stored fit (for the record).
     dt : float, optional
         Output interval [s] (the fits' default).
+    settings : mapping, optional
+        The fit settings the parameters were found with (``lowpass`` [Hz],
+        ``align`` [N], ``h_max`` [s]); default :data:`FIT_SETTINGS`.
 
     Returns
     -------
     Validation
         With ``fit = None``.
     """
-    r = runner()
-    bounds, tf = free_set(free)
+    r = _check_runner(runner)
+    bounds, tf = free_set(free, r)
     missing = sorted(set(bounds) - set(params))
     if missing:
         raise ValueError(f"params lack the free parameter(s) {missing} of set {free!r}")
-    train, test = split_indices(split)
+    train, test = split_indices(split, len(r.steps))
+    settings = FIT_SETTINGS if settings is None else settings
     over = {k: float(np.asarray(v).ravel()[0])
             for k, v in tf({k: np.array([float(params[k])]) for k in bounds}).items()}
-    mdl = ln_runner().with_params(**over)
-    tm, fm = _training_mean(train)
+    mdl = ln_runner(r).with_params(**over)
+    tm, fm = _training_mean(r, train)
     t_end = float(tm[-1] + dt + 0.05)            # as fit_grf with align
-    h_max = FIT_SETTINGS.get("h_max", 1e-3)
-    tc, fc, off, _ = fit.model_view(mdl, t_end, lowpass=FIT_SETTINGS["lowpass"],
-                                  align=FIT_SETTINGS["align"], dt=dt, h_max=h_max)
+    h_max = settings.get("h_max", 1e-3)
+    tc, fc, off, _ = fit.model_view(mdl, t_end, lowpass=settings.get("lowpass"),
+                                    align=settings.get("align"), dt=dt, h_max=h_max)
     bw = r.body_weight
     err = [fit.curve_rmse(r.steps[i].t, r.steps[i].f, tc, fc) / bw for i in range(len(r.steps))]
     base = [fit.curve_rmse(r.steps[i].t, r.steps[i].f, tm, fm) / bw for i in test]
-    at_bound = [k for k, (lo, hi) in bounds.items()
-                if min(params[k] - lo, hi - params[k]) < 1e-3 * (hi - lo)]
+    at_bound = list(fit.bounds_reached(params, bounds))
     return Validation(free_set=free, split=split, params={k: float(params[k]) for k in bounds},
                       model=mdl, curve=(tc, fc), cost=fit.curve_rmse(tm, fm, tc, fc), train=train,
                       test=test, train_rmse_bw=np.array(err)[train], test_rmse_bw=np.array(err)[test],
-                      baseline_rmse_bw=np.array(base), published_test_rmse_bw=published_errors(test),
-                      t_offset=off, seed=seed, at_bound=at_bound)
+                      baseline_rmse_bw=np.array(base), published_test_rmse_bw=published_errors(r, test),
+                      t_offset=off, seed=seed, at_bound=at_bound, runner=r)
 
 
 # ---------------------------------------------------------------------------
@@ -676,17 +853,20 @@ def evaluate(free: str, split: str, params: Mapping[str, float], *, seed: int | 
 # ---------------------------------------------------------------------------
 
 
-def write_reference_fits(path: str | Path = REFERENCE_FILE, *, seeds=(0, 1, 2), sets=None,
-                         splits=None) -> Path:
-    """Run every reference fit and store parameters and errors in a small JSON file.
+def write_reference_fits(runner: Runner, path: str | Path = REFERENCE_FILE, *, seeds=(0, 1, 2),
+                         sets=None, splits=None) -> Path:
+    """Run every reference fit of a runner and store parameters and errors in a small JSON file.
 
     Each free set (:data:`FREE_SETS`) is fitted on each split
     (:data:`SPLITS`) with :data:`FIT_SETTINGS` and several seeds (the cost
     surface has several nearly equal minima, so one seed may stop in a
-    worse one).  About a minute or two on two cores.
+    worse one).  About a minute or two on two cores.  The file records the
+    runner (:func:`runner_identity`); :func:`reference` refuses any other.
 
     Parameters
     ----------
+    runner : Runner
+        The runner fitted (the chapter's file: RBDS008 at 3.5 m/s).
     path : path-like, optional
     seeds : sequence of int, optional
     sets, splits : sequence of str, optional
@@ -696,13 +876,14 @@ def write_reference_fits(path: str | Path = REFERENCE_FILE, *, seeds=(0, 1, 2), 
     -------
     pathlib.Path
     """
-    out = {"subject": SUBJECT, "speed": SPEED,
+    r = _check_runner(runner)
+    out = {"runner": runner_identity(r),
            "settings": {k: v for k, v in FIT_SETTINGS.items() if k != "seed"}, "fits": {}}
     for fs in sets or FREE_SETS:
         for sp in splits or SPLITS:
             rows = []
             for seed in seeds:
-                v = validate(fs, sp, seed=seed)
+                v = validate(r, fs, sp, seed=seed)
                 s = v.summary()
                 rows.append({"seed": seed, "params": v.params, "cost": v.cost,
                              "train_rmse_bw": s["train"], "test_rmse_bw": s["test"],
@@ -716,12 +897,20 @@ def write_reference_fits(path: str | Path = REFERENCE_FILE, *, seeds=(0, 1, 2), 
     return p
 
 
-def reference_fits(path: str | Path = REFERENCE_FILE) -> dict:
+def reference_fits(path: str | Path = REFERENCE_FILE, *, runner: Runner | None = None) -> dict:
     """The stored reference fits (:func:`write_reference_fits`).
+
+    Parameters
+    ----------
+    path : path-like, optional
+    runner : Runner, optional
+        If given, check that the fits are this runner's
+        (:func:`check_stored_runner`).
 
     Returns
     -------
     dict
+        ``"runner"`` (:func:`runner_identity` of the runner fitted),
         ``"settings"`` and ``"fits"``: ``"free/split"`` -> list of fits (one
         per seed) with ``seed``, ``params``, ``cost`` [N], ``train_rmse_bw``
         and ``test_rmse_bw`` (mean, SD) [BW], ``success``, ``nfev``, ...
@@ -729,23 +918,87 @@ def reference_fits(path: str | Path = REFERENCE_FILE) -> dict:
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"no reference fits at {str(p)!r}: run "
-                                f"runimpact.studies.ln_validation.write_reference_fits()")
-    return json.loads(p.read_text(encoding="utf-8"))
+                                f"runimpact.studies.ln_validation.write_reference_fits(runner)")
+    stored = json.loads(p.read_text(encoding="utf-8"))
+    if runner is not None:
+        check_stored_runner(runner, stored, p)
+    return stored
 
 
-def best_stored(free: str, split: str, path: str | Path = REFERENCE_FILE) -> dict:
-    """The stored fit of lowest cost of a free set and split."""
-    fits = reference_fits(path)["fits"]
+def check_stored_runner(runner: Runner, stored: Mapping, path: str | Path = REFERENCE_FILE) -> None:
+    """Check that stored fits belong to ``runner``.
+
+    Parameters
+    ----------
+    runner : Runner
+    stored : mapping
+        The stored fits (:func:`reference_fits`).
+    path : path-like, optional
+        Where they were read (for the message).
+
+    Raises
+    ------
+    ValueError
+        If the file records no runner, or another one (subject, speed,
+        mass, number of steps or mean contact time differ); the message
+        names both.
+    """
+    _check_runner(runner)
+    rec = stored.get("runner")
+    if not isinstance(rec, Mapping):
+        raise ValueError(f"the reference fits at {str(path)!r} do not record the runner they were fitted "
+                         f"to; regenerate them with write_reference_fits(runner, path)")
+    mine = runner_identity(runner)
+    diffs = []
+    for k in ("subject", "n_steps"):
+        if rec.get(k) != mine[k]:
+            diffs.append(f"{k} {rec.get(k)!r} vs {mine[k]!r}")
+    for k, tol in (("speed", 1e-9), ("mass", 1e-9), ("contact_time", 1e-3)):
+        v = rec.get(k)
+        if not isinstance(v, (int, float)) or abs(float(v) - mine[k]) > tol * max(1.0, abs(mine[k])):
+            diffs.append(f"{k} {v!r} vs {mine[k]!r}")
+    if diffs:
+        raise ValueError(
+            f"the reference fits at {str(path)!r} belong to {rec.get('subject')} at {rec.get('speed')} m/s "
+            f"({rec.get('mass')} kg, {rec.get('n_steps')} steps), not to the runner given, "
+            f"{mine['subject']} at {mine['speed']} m/s ({mine['mass']} kg, {mine['n_steps']} steps): "
+            f"{'; '.join(diffs)} (stored vs given).  Fit this runner with validate(runner, ...), or "
+            f"store its fits with write_reference_fits(runner, path=...)")
+
+
+def best_stored(free: str, split: str, path: str | Path = REFERENCE_FILE, *,
+                runner: Runner | None = None) -> dict:
+    """The stored fit of lowest cost of a free set and split.
+
+    ``runner``: if given, check that the file holds this runner's fits
+    (:func:`check_stored_runner`)."""
+    fits = reference_fits(path, runner=runner)["fits"]
     key = f"{free}/{split}"
     if key not in fits:
         raise KeyError(f"no stored fit {key!r}; stored: {sorted(fits)}")
     return min(fits[key], key=lambda row: row["cost"])
 
 
-def reference(free: str = "main", split: str = "halves", path: str | Path = REFERENCE_FILE) -> Validation:
-    """The best stored fit of a free set and split, re-evaluated (:func:`evaluate`)."""
+def reference(runner: Runner, free: str = "main", split: str = "halves",
+              path: str | Path = REFERENCE_FILE) -> Validation:
+    """The best stored fit of a free set and split, re-evaluated (:func:`evaluate`).
+
+    Parameters
+    ----------
+    runner : Runner
+        The runner the stored fits belong to.
+    free, split : str, optional
+    path : path-like, optional
+        The stored fits (default :data:`REFERENCE_FILE`, RBDS008 at 3.5 m/s).
+
+    Raises
+    ------
+    ValueError
+        If the stored fits are of another runner (:func:`check_stored_runner`).
+    """
+    stored = reference_fits(path, runner=runner)
     row = best_stored(free, split, path)
-    return evaluate(free, split, row["params"], seed=row["seed"])
+    return evaluate(runner, free, split, row["params"], seed=row["seed"], settings=stored["settings"])
 
 
 # ---------------------------------------------------------------------------
@@ -763,8 +1016,11 @@ class ValidationExplorer:
 
     Parameters
     ----------
+    runner : Runner
+        The runner whose mean curve is shown and whose mass the model has.
     fitted : Validation or runimpact.fit.FitResult
-        A fit of the ``"main"`` set (anything with its ``params``).
+        A fit of the ``"main"`` set to that runner (anything with its
+        ``params``).
     factors : mapping, optional
         Control name -> factors applied to the fitted value: ``"k45"``
         (k4 + k5), ``"v_low"`` (lower-body touchdown velocity), ``"a"``
@@ -779,13 +1035,21 @@ class ValidationExplorer:
                 "v_low": (0.5, 1.0, 2.0, 4.0, 8.0),
                 "a": (0.25, 0.5, 1.0, 2.0, 4.0, 8.0)}
 
-    def __init__(self, fitted: fit.FitResult, factors: Mapping | None = None, *, t_end: float = 0.3,
+    def __init__(self, runner: Runner, fitted, factors: Mapping | None = None, *, t_end: float = 0.3,
                  dt: float = 1e-3):
+        r = _check_runner(runner)
         factors = dict(self._DEFAULT if factors is None else factors)
         unknown = sorted(set(factors) - {"k45", "v_low", "a"})
         if unknown:
             raise ValueError(f"unknown explorer control(s) {unknown}; use k45, v_low, a")
-        r = runner()
+        missing = sorted(set(FREE_SETS["main"][1]) - set(getattr(fitted, "params", {})))
+        if missing:
+            raise ValueError(f"fitted must be a fit of the 'main' free set; its params lack {missing}")
+        own = getattr(fitted, "runner", None)
+        if own is not None and own is not r and runner_identity(own) != runner_identity(r):
+            raise ValueError(f"fitted was fitted to {own.subject} at {own.speed} m/s, not to the runner "
+                             f"given ({r.subject} at {r.speed} m/s)")
+        self.runner = r
         self.body_weight = r.body_weight
         self.fitted = fitted
         self.controls = {k: [float(x) for x in v] for k, v in factors.items()}
@@ -800,7 +1064,7 @@ class ValidationExplorer:
         values = {k: np.full(len(grid), v) for k, v in base.items()}
         values.update(cols)
         params = transform(values)
-        self.sweep = sweep(ln_runner(), params, t_end, dt=dt)
+        self.sweep = sweep(ln_runner(r), params, t_end, dt=dt)
         self._index = {g: i for i, g in enumerate(grid)}
         self.t = self.sweep.t
         tm, fm, _ = r.mean_curve()
@@ -821,10 +1085,29 @@ class ValidationExplorer:
         ft = features(self.t, f, bw)
         rmse = fit.curve_rmse(self._t_mean, self._f_mean, self.t, f) / bw
         return {"x": 1e3 * self.t,
-                "curves": {"measured mean (RBDS008)": self.mean / bw, "LN model": f / bw},
+                "curves": {f"measured mean ({self.runner.subject})": self.mean / bw, "LN model": f / bw},
                 "metrics": dict(zip(self.METRICS, (rmse, ft["transient"], ft["t_transient"],
                                                    ft["active"], ft["contact_time"])))}
 
 
+def _main(argv) -> int:
+    """``python -m runimpact.studies.ln_validation [SUBJECT SPEED]``: regenerate the stored fits."""
+    if len(argv) == 2:
+        subject, speed = argv[0], float(argv[1])
+    elif not argv:
+        rec = reference_fits().get("runner") or {}
+        if "subject" not in rec:
+            print(f"{REFERENCE_FILE} records no runner: give SUBJECT SPEED")
+            return 2
+        subject, speed = rec["subject"], rec["speed"]
+    else:
+        print("usage: python -m runimpact.studies.ln_validation [SUBJECT SPEED]")
+        return 2
+    print(write_reference_fits(runner(subject, speed)))
+    return 0
+
+
 if __name__ == "__main__":      # regenerate the stored reference fits
-    print(write_reference_fits())
+    import sys
+
+    sys.exit(_main(sys.argv[1:]))
