@@ -72,7 +72,7 @@ class _NumbaPrinter(PythonCodePrinter):
     def _print_Heaviside(self, expr):
         a = self._print(expr.args[0])
         h0 = expr.args[1] if len(expr.args) > 1 else sm.Rational(1, 2)
-        return f"_heaviside({a}, {self._print(sm.Float(h0))})"
+        return f"_heaviside({a}, {self._print(h0)})"        # exact: 1/3 prints as 1/3
 
 
 # Helpers of the generated source (compiled and inlined by Numba; plain
@@ -527,16 +527,27 @@ class CompiledMassMatrixSystem:
         evaluate_timed(self.rhs, self.outputs, y, p, outs, deriv, self.clock)
 
 
-@numba.njit(_nbtypes.void(_RHS_T, _OUT_DY_T, _MAT, _VEC, _MAT, _MAT, _nbtypes.int64), cache=True)
-def evaluate_timed(rhs, outputs, y, p, outs, deriv, clock):
-    """Derivatives and outputs of a time-dependent system at every row of ``y``.
-
-    ``rhs`` is called at the time held in column ``clock`` of ``y``, then
-    ``outputs(y, p, dy, out)`` with that derivative.
-    """
+def _evaluate_timed(rhs, outputs, y, p, outs, deriv, clock):
     for i in range(y.shape[0]):
         rhs(y[i, clock], y[i], p, deriv[i])
         outputs(y[i], p, deriv[i], outs[i])
+
+
+_EVALUATE_TIMED = []
+
+
+def evaluate_timed(rhs, outputs, y, p, outs, deriv, clock):
+    """Derivatives and outputs of a time-dependent system at every row of ``y`` (in place).
+
+    ``rhs`` is called at the time held in column ``clock`` of ``y``, then
+    ``outputs(y, p, dy, out)`` with that derivative.  (The kernel is
+    compiled, or loaded from Numba's disk cache, on first use, so that
+    importing the library does not pay for it.)
+    """
+    if not _EVALUATE_TIMED:
+        sig = _nbtypes.void(_RHS_T, _OUT_DY_T, _MAT, _VEC, _MAT, _MAT, _nbtypes.int64)
+        _EVALUATE_TIMED.append(numba.njit(sig, cache=True)(_evaluate_timed))
+    _EVALUATE_TIMED[0](rhs, outputs, y, p, outs, deriv, clock)
 
 
 _MM_CACHE: dict[str, CompiledMassMatrixSystem] = {}
@@ -737,3 +748,8 @@ def compile_mass_matrix_system(system: MassMatrixSystem,
         spline_header=len(system.params), source=source, path=path)
     _MM_CACHE[key] = compiled
     return compiled
+
+
+__all__ += ["MassMatrixSystem", "CompiledMassMatrixSystem", "compile_mass_matrix_system",
+            "generate_mass_matrix_source", "generated_cache_dir", "evaluate_timed", "FMax", "FMin",
+            "unevaluated", "OUTPUTS_DY_SIGNATURE", "SPLINE_ORDER"]
