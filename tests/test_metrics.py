@@ -149,17 +149,67 @@ def test_prominence_threshold_and_max_time_are_honoured():
     assert m.impact_peak(t, f, max_time=1.1 * p.time) == p
 
 
-def test_impact_peak_above_active_peak_needs_allow_above_active():
+def test_impact_peak_above_active_peak_needs_the_simulated_rule():
     t = np.linspace(0, TC, 2501)
     f = FA * np.sin(np.pi * t / TC) + 3000.0 * np.exp(-((t - 0.02) ** 2) / (2 * 0.005**2))
     assert m.impact_peak(t, f) is None  # default: must lie before the global max
-    p = m.impact_peak(t, f, allow_above_active=True)
+    assert m.impact_peak(t, f, rule="measured") is None
+    p = m.impact_peak(t, f, rule="simulated")
     assert p is not None and p.time == pytest.approx(0.02, abs=2e-3)
     assert p.value == pytest.approx(f.max())
     a = m.active_peak(t, f, impact=p)
     assert a.time > 0.08
     i_late = int(np.argmax(np.where(t > 0.08, f, -np.inf)))
     assert a.index == i_late
+
+
+def test_simulated_rule_is_the_measured_rule_when_that_finds_a_peak():
+    t, f = sine_bump()
+    assert m.impact_peak(t, f, rule="simulated") == m.impact_peak(t, f)
+    # a single maximum (half sine) is no impact peak by either rule
+    t, f = half_sine()
+    assert m.impact_peak(t, f, rule="simulated") is None
+    with pytest.raises(ValueError, match="^rule must be one of"):
+        m.impact_peak(t, f, rule="allow_above_active")
+
+
+def test_impact_metrics_of_a_piecewise_linear_rise():
+    # 0 -> 1400 N in 20 ms (70 kN/s), dip, then the active peak: every rate is the slope
+    t = np.linspace(0.0, 0.25, 2501)
+    f = np.interp(t, [0.0, 0.02, 0.04, 0.12, 0.25], [0.0, 1400.0, 1100.0, 2000.0, 0.0])
+    r = m.impact_metrics(t, f, 700.0)
+    assert r.kind == "peak" and r.found and r.index == 200
+    assert r.time == pytest.approx(0.02) and r.peak == pytest.approx(1400.0)
+    assert r.loading_rate_20_80 == pytest.approx(70e3, rel=1e-9)
+    assert r.loading_rate_mean == pytest.approx(70e3, rel=1e-9)
+    assert r.loading_rate_max == pytest.approx(70e3, rel=1e-9)
+    assert r.peak_bw == pytest.approx(2.0) and r.loading_rate_20_80_bw == pytest.approx(100.0)
+    # measured from touchdown t[0]: the same curve shifted in time gives the same record
+    shifted = m.impact_metrics(t + 1.5, f, 700.0)
+    assert shifted.time == pytest.approx(r.time) and shifted.peak == r.peak
+    # no impact: said by kind, numbers NaN
+    t2, f2 = half_sine()
+    none = m.impact_metrics(t2, f2, 700.0)
+    assert none.kind is None and not none.found and none.index == -1
+    assert all(np.isnan(v) for v in (none.peak, none.time, none.loading_rate_20_80))
+
+
+def test_impact_transient_min_force_skips_an_early_shoulder():
+    # a jump to 150 N in 1 ms (150 kN/s), a plateau (1.1 kN/s: an early "shoulder"),
+    # a rise at 22.8 kN/s, then 11.7 kN/s to the active peak; no local maximum before it
+    t = np.linspace(0.0, 0.25, 2501)
+    f = np.interp(t, [0.0, 0.001, 0.01, 0.06, 0.12, 0.25], [0.0, 150.0, 160.0, 1300.0, 2000.0, 0.0])
+    early = m.impact_transient(t, f)
+    assert early.kind == "shoulder" and early.time <= 0.0101 and early.value < 170.0  # the plateau
+    # from 500 N on, the fall from 22.8 to 11.7 kN/s (51 %) is no shoulder at 25 % ...
+    assert m.impact_transient(t, f, min_force=500.0) is None
+    # ... and is one at 60 %; its index counts from t[0]
+    late = m.impact_transient(t, f, min_force=500.0, max_slope_fraction=0.6)
+    assert late.kind == "shoulder" and late.time == pytest.approx(0.06, abs=5e-4)
+    assert t[late.index] == late.time and f[late.index] == late.value
+    assert m.impact_transient(t, f, min_force=5000.0) is None   # never reached
+    with pytest.raises(ValueError, match="^min_force"):
+        m.impact_transient(t, f, min_force=-1.0)
 
 
 def test_impact_transient_finds_a_shoulder_without_a_maximum():
@@ -404,7 +454,8 @@ def test_summarise_is_none_safe_and_consistent():
     assert d["impact_transient_kind"] == "peak"
     assert d["k_leg_mcmahon"] > 0 and d["morin_k_leg"] > 0
     assert d["v0_method"] == "step"
-    assert d["impulse_bw_s"] == pytest.approx(m.impulse(t, f) / (70.0 * G))
+    assert d["impulse_bw"] == pytest.approx(m.impulse(t, f) / (70.0 * G))
+    assert d["loading_rate_20_80_bw"] == pytest.approx(d["loading_rate_20_80"] / (70.0 * G))
     with pytest.raises(ValueError, match="together"):
         m.summarise(t, f, 70.0, speed=3.5)
 

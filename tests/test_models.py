@@ -291,3 +291,179 @@ def test_valid_parameters_give_finite_results_or_simulation_error(name, ranges, 
         return
     assert _finite(r), values
     assert np.all(r.grf >= 0)
+
+
+# ------------------------------------------------------------------ model transforms
+from runimpact import models as M                       # noqa: E402
+from runimpact.constants import G                        # noqa: E402
+from runimpact.contact import LinearContact, LiuNiggContact  # noqa: E402
+
+
+def test_with_gravity_toggles_exactly_the_weights():
+    base = ri.model("mizrahi-susak")                     # declared without gravity
+    var = M.with_gravity(base)
+    s = var.symbol
+    eb, ev = base.equations(), var.equations()
+    assert eb.W == sm.zeros(2, 1)
+    assert ev.W - eb.W == sm.Matrix([s("m1") * s("g"), s("m2") * s("g")])
+    assert (ev.M, ev.C, ev.K) == (eb.M, eb.C, eb.K)
+    assert var.params["g"] == G and var.gravity and not base.gravity
+    assert "with_gravity" in var.notes[-1] and var.title != base.title
+    # idempotent; and off again removes exactly the weights
+    assert M.with_gravity(var) is var and M.with_gravity(base, False) is base
+    back = M.with_gravity(var, False)
+    assert back.equations().W == sm.zeros(2, 1)
+    ln = ri.model("liu-nigg")
+    off = M.with_gravity(ln, False)
+    assert sm.expand(ln.equations().W - off.equations().W) == sm.Matrix(
+        [ln.symbol(f"m{i}") * ln.symbol("g") for i in range(1, 5)])
+    assert M.with_gravity(off).params["g"] == ln.params["g"]     # an existing g keeps its value
+    with pytest.raises(TypeError, match="MSDModel"):
+        M.with_gravity(ri.model("spring-mass-2d"))
+    for bad in (-1.0, 0.0, math.nan, "x"):
+        with pytest.raises(ValueError, match="^g must be"):
+            M.with_gravity(base, g=bad)
+
+
+def test_gravity_variant_settles_at_the_static_deflection():
+    m = M.with_gravity(ri.model("mizrahi-susak", m1=10.0, m2=62.0))
+    p = m.params
+    r = ri.simulate(m, 6.0, dt=1e-3)
+    assert r.status == 0                                    # never takes off
+    x1, x2 = r.x[-1]
+    assert x1 == pytest.approx((p["m1"] + p["m2"]) * G / p["k1"], rel=1e-4)
+    assert x2 - x1 == pytest.approx(p["m2"] * G / p["k2"], rel=1e-3)
+    assert r.grf[-1] == pytest.approx(r.body_weight(), rel=1e-4)
+
+
+@pytest.mark.parametrize("name", ["liu-nigg", "derrick", "klute-berge"])
+def test_preloaded_model_starts_in_static_equilibrium(name):
+    # zero velocities: every body above the lowest is at rest and stays there at t = 0;
+    # the lowest carries the whole weight through its springs (the ground does not push yet)
+    m = ri.model(name)
+    m = m.with_params(**{v: 0.0 for v in m.touchdown_velocity})
+    pre = M.with_preload(m, 1.0)
+    assert isinstance(pre, M.PreloadedMSDModel) and pre.preload == 1.0
+    vals = pre.values()
+    y0 = pre.initial_state(vals)
+    x0 = M.static_deflection(pre)
+    assert x0[0] == 0.0 and np.all(x0[1:] > 0) and np.all(y0[: pre.n] == x0)
+    r = ri.simulate(pre, 2e-3, dt=1e-4)
+    np.testing.assert_allclose(r.x[0], x0, rtol=0, atol=1e-15)
+    total = sum(vals[b.mass] for b in pre.bodies)
+    m1 = vals[pre.bodies[0].mass]
+    assert r.grf[0] == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_allclose(r.a[0, 1:], 0.0, atol=1e-8 * G)
+    assert r.a[0, 0] == pytest.approx(total * G / m1, rel=1e-9)
+    # half the preload is half the deflection; no preload is the model itself
+    np.testing.assert_allclose(M.with_preload(m, 0.5).initial_state(vals)[: m.n], 0.5 * x0)
+    assert np.all(M.with_preload(m, 0.0).initial_state(vals) == m.initial_state(vals))
+    # a preloaded model keeps its preload through with_params (sweeps rely on it)
+    assert pre.with_params(k2=pre.params["k2"] * 2).preload == 1.0
+
+
+def test_static_deflection_solves_k_x_equals_w():
+    m = ri.model("derrick")
+    v = m.values()
+    x = M.static_deflection(m)
+    # two bodies, one spring k2 between them: x2 = m2 g / k2
+    assert x[0] == 0.0 and x[1] == pytest.approx(v["m2"] * v["g"] / v["k2"], rel=1e-12)
+    assert np.all(M.static_deflection(M.with_gravity(m, False)) == 0.0)
+
+
+def test_with_preload_rejects_bad_values():
+    m = ri.model("liu-nigg")
+    for bad in (-0.1, math.nan, math.inf, "half"):
+        with pytest.raises(ValueError, match="^preload must be a non-negative number"):
+            M.with_preload(m, bad)
+    with pytest.raises(TypeError, match="MSDModel"):
+        M.with_preload(ri.model("spring-mass-2d"))
+    # bodies held by a contact element only: no spring carries them
+    with pytest.raises(ValueError, match="singular stiffness"):
+        M.with_preload(ri.model("ly"))
+
+
+def test_rigid_link_merges_two_bodies():
+    kb = ri.model("klute-berge")
+    rig = M.rigid_link(kb, "m1", "m2", body="m12", velocity="v12_0")
+    assert rig.n == kb.n - 1 and rig.body_names == ["m12", "m3", "m4", "m5"]
+    vk, vr = kb.values(), rig.values()
+    assert vr["m12"] == pytest.approx(vk["m1"] + vk["m2"]) and vr["v12_0"] == vk["v1_0"]
+    assert not {"m1", "m2", "k2", "c2", "v1_0", "v2_0"} & set(vr)
+    assert sum(vr[b.mass] for b in rig.bodies) == pytest.approx(sum(vk[b.mass] for b in kb.bodies))
+    # the elements of m1 and m2 now act on m12; the link between them is gone
+    assert {(e.lower, e.upper) for e in rig.elements} == {
+        ("ground", "m12"), ("m12", "m3"), ("m3", "m4"), ("m4", "m5")}
+    assert "rigid_link" in rig.notes[-1]
+    # the equations: M of the merged body is the sum, K and C lose the link
+    e = rig.equations()
+    assert e.M[0, 0] == rig.symbol("m12")
+    assert not (e.K.free_symbols | e.C.free_symbols) & {kb.symbol("k2"), kb.symbol("c2")}
+
+
+def test_rigid_link_is_the_limit_of_a_stiff_link():
+    base = ri.model("derrick")                           # m1 -k2- m2 on a ground contact
+    base = base.with_params(v2_0=base.params["v1_0"])   # linked bodies land together
+    rig = M.rigid_link(base, "m1", "m2", body="m")
+    assert rig.n == 1
+    r_rig = ri.simulate(rig, 0.05, dt=1e-4)
+    diffs = []
+    for k2 in (1e7, 1e8, 1e9):             # the undamped link rings at sqrt(k2/m): ~ k2^-1/2
+        r = ri.simulate(base.with_params(k2=k2), 0.05, dt=1e-4)
+        n = min(r_rig.t.size, r.t.size)
+        diffs.append(np.max(np.abs(r_rig.grf[:n] - r.grf[:n])) / r_rig.body_weight())
+    assert diffs[0] > diffs[1] > diffs[2] and diffs[2] < 5e-3
+
+
+def test_rigid_link_refuses_what_it_cannot_do():
+    kb = ri.model("klute-berge")
+    with pytest.raises(ValueError, match="v1_0"):
+        M.rigid_link(kb.with_params(v1_0=0.5), "m1", "m2", body="m12")
+    with pytest.raises(ValueError, match="^lower must be a body"):
+        M.rigid_link(kb, "foot", "m2", body="m12")
+    with pytest.raises(ValueError, match="^upper must be a body"):
+        M.rigid_link(kb, "m1", "m9", body="m12")
+    with pytest.raises(ValueError, match="^upper must be another body"):
+        M.rigid_link(kb, "m1", "m1", body="m12")
+    with pytest.raises(ValueError, match="already names another body"):
+        M.rigid_link(kb, "m1", "m2", body="m3")
+    with pytest.raises(ValueError, match="already names a parameter"):
+        M.rigid_link(kb, "m1", "m2", body="k3")
+    ly = ri.model("ly")                                  # m5 (sole) -- F_s contact -- m1 (foot)
+    with pytest.raises(ValueError, match="contact element 'F_s'"):
+        M.rigid_link(ly, "m5", "m1", body="m15")
+    with pytest.raises(TypeError, match="MSDModel"):
+        M.rigid_link(ri.model("spring-mass-2d"), "x", "y", body="z")
+
+
+def test_mass_on_contact_is_a_one_body_impact_model():
+    law = LinearContact()
+    m = M.mass_on_contact(law, {"k": 2.0e5, "c": 0.0}, mass=10.0, velocity=1.0)
+    assert m.n == 1 and not m.gravity and m.params["m"] == 10.0 and m.params["v0"] == 1.0
+    r = ri.simulate(m, 0.2, dt=1e-5)
+    # undamped linear contact without gravity: half a period sqrt(m/k) pi, rebound at v0
+    assert r.stance_time == pytest.approx(math.pi * math.sqrt(10.0 / 2.0e5), rel=1e-3)
+    assert r.grf.max() == pytest.approx(1.0 * math.sqrt(2.0e5 * 10.0), rel=1e-3)
+    drop = M.mass_on_contact(law, {"k": 2.0e5, "c": 0.0}, mass=10.0, velocity=1.0, gravity=True)
+    assert drop.gravity and drop.params["g"] == G
+    assert drop.equations().W == sm.Matrix([drop.symbol("m") * drop.symbol("g")])
+    named = LinearContact({"k": "k_heel", "c": "c_heel"})
+    h = M.mass_on_contact(named, {"k_heel": 1e5, "c_heel": 50.0}, mass=5.0, velocity=0.5)
+    assert h.params["k_heel"] == 1e5 and h.parameter("k_heel").unit == "N/m"
+
+
+def test_mass_on_contact_rejects_bad_values():
+    law = LiuNiggContact()
+    good = {"A_c": 1.0, "a": 1e6, "b": 1.38, "c": 2e4, "d": 0.75, "e": 1.0}
+    with pytest.raises(ValueError, match="'m'"):
+        M.mass_on_contact(law, good, mass=0.0, velocity=1.0)
+    with pytest.raises(ValueError, match="'v0'"):
+        M.mass_on_contact(law, good, mass=1.0, velocity=-1.0)
+    with pytest.raises(ValueError, match=r"missing \['e'\]"):
+        M.mass_on_contact(law, {k: v for k, v in good.items() if k != "e"}, mass=1.0, velocity=1.0)
+    with pytest.raises(ValueError, match=r"unknown \['f'\]"):
+        M.mass_on_contact(law, {**good, "f": 1.0}, mass=1.0, velocity=1.0)
+    with pytest.raises(ValueError, match="'b'"):
+        M.mass_on_contact(law, {**good, "b": -1.0}, mass=1.0, velocity=1.0)
+    with pytest.raises(TypeError, match="ContactLaw"):
+        M.mass_on_contact("linear", good, mass=1.0, velocity=1.0)

@@ -24,6 +24,7 @@ import math
 import numpy as np
 import pytest
 
+from runimpact import SimulationError, metrics
 from runimpact.catalogue import KB_SETS, LY_SOILS
 from runimpact.contact import KluteBergeContact, PowerLawSoleContact
 from runimpact.studies import five_body as fb
@@ -43,38 +44,50 @@ def _piecewise(points, dt=1e-4):
     return t, BW * np.interp(t, ts, fs)
 
 
-def test_impact_metrics_piecewise_peak():
+def test_curve_metrics_piecewise_peak():
     # rise to 1 BW at 10 ms, dip to 0.8 BW at 20 ms, active force 2 BW at 100 ms
     t, f = _piecewise([(0.0, 0.0), (0.010, 1.0), (0.020, 0.8), (0.100, 2.0), (0.25, 0.5)])
-    m = fb.impact_metrics(t, f, BW)
+    m = fb.curve_metrics(t, f, BW)
     assert m.kind == "peak"
     assert m.time == pytest.approx(0.010, abs=1e-9)
     assert m.peak_bw == pytest.approx(1.0, rel=1e-12)
     # 20-80 % of a straight rise of 1 BW in 10 ms: 100 BW/s
-    assert m.loading_rate_bw == pytest.approx(100.0, rel=1e-6)
+    assert m.loading_rate_20_80_bw == pytest.approx(100.0, rel=1e-6)
     assert m.loading_rate_max_bw == pytest.approx(100.0, rel=1e-6)
 
 
-def test_impact_metrics_ignores_transient_below_min_force():
+def test_curve_metrics_ignores_transient_below_min_force():
     # a fast start to 0.05 BW in 1 ms (a d < 1 damping term), then the impact at 20 ms
     t, f = _piecewise([(0.0, 0.0), (0.001, 0.05), (0.004, 0.06), (0.020, 1.2), (0.030, 1.0),
                        (0.120, 2.0), (0.25, 0.5)])
-    m = fb.impact_metrics(t, f, BW)
+    m = fb.curve_metrics(t, f, BW)
     assert m.kind == "peak" and m.time == pytest.approx(0.020, abs=1e-9)
     assert m.peak_bw == pytest.approx(1.2)
 
 
-def test_impact_metrics_none_for_a_smooth_rise():
+def test_curve_metrics_none_for_a_smooth_rise():
     t = np.linspace(0.0, 0.25, 2501)
     f = BW * 2.0 * np.sin(np.pi * t / 0.5)        # rises to 2 BW at 250 ms, no transient
-    m = fb.impact_metrics(t, f, BW)
-    assert m.kind is None and math.isnan(m.peak) and math.isnan(m.loading_rate) and m.index == -1
+    m = fb.curve_metrics(t, f, BW)
+    assert m.kind is None and math.isnan(m.peak) and math.isnan(m.loading_rate_20_80) and m.index == -1
 
 
-def test_impact_metrics_rejects_bad_body_weight():
+def test_curve_metrics_is_the_library_record_with_the_chapters_rule():
+    t, f = _piecewise([(0.0, 0.0), (0.001, 0.05), (0.004, 0.06), (0.020, 1.2), (0.030, 1.0),
+                       (0.120, 2.0), (0.25, 0.5)])
+    m = fb.curve_metrics(t, f, BW)
+    assert isinstance(m, metrics.ImpactMetrics)
+    assert m == metrics.impact_metrics(t, f, BW, rule="simulated", shoulders=True,
+                                       min_force=fb.MIN_TRANSIENT_FORCE * BW)
+    # an impact peak above the rest of the record (hard landing) still counts
+    t, f = _piecewise([(0.0, 0.0), (0.010, 3.0), (0.020, 1.0), (0.100, 2.0), (0.25, 0.5)])
+    assert fb.curve_metrics(t, f, BW).peak_bw == pytest.approx(3.0)
+
+
+def test_curve_metrics_rejects_bad_body_weight():
     t, f = _piecewise([(0.0, 0.0), (0.01, 1.0), (0.02, 0.8), (0.1, 2.0)])
     with pytest.raises(ValueError, match="body_weight"):
-        fb.impact_metrics(t, f, 0.0)
+        fb.curve_metrics(t, f, 0.0)
 
 
 # ---------------------------------------------------------------------------
@@ -95,7 +108,7 @@ def test_ly_grid_equals_single_runs(grid, shoe, soil):
     assert grid.kind[i, j] == m.kind
     assert grid.peak[i, j] == pytest.approx(m.peak, rel=1e-9)
     assert grid.time[i, j] == pytest.approx(m.time, abs=1e-12)
-    assert grid.loading_rate[i, j] == pytest.approx(m.loading_rate, rel=1e-9)
+    assert grid.loading_rate_20_80[i, j] == pytest.approx(m.loading_rate_20_80, rel=1e-9)
     assert grid.loading_rate_max[i, j] == pytest.approx(m.loading_rate_max, rel=1e-9)
     assert grid.body_weight == pytest.approx(r.body_weight(), rel=1e-12)
     np.testing.assert_allclose(grid.grf[i, j], r.grf, rtol=1e-9, atol=1e-9)
@@ -105,7 +118,7 @@ def test_ly_grid_equals_single_runs(grid, shoe, soil):
 
 def test_ly_grid_has_an_impact_in_every_cell(grid):
     assert grid.peak.shape == (4, 6)
-    assert np.all(np.isfinite(grid.peak)) and np.all(np.isfinite(grid.loading_rate))
+    assert np.all(np.isfinite(grid.peak)) and np.all(np.isfinite(grid.loading_rate_20_80))
     assert set(grid.kind.ravel()) <= {"peak", "shoulder"}
 
 
@@ -121,7 +134,7 @@ def test_ly_stiffer_soil_gives_higher_earlier_impact(grid):
     assert np.all(np.diff(grid.k_s) > 0)              # soils are ordered softest first
     assert np.all(np.diff(grid.peak, axis=1) > 0), grid.peak_bw
     assert np.all(np.diff(grid.time, axis=1) < 0), grid.time_ms
-    assert np.all(np.diff(grid.loading_rate, axis=1) > 0), grid.loading_rate_bw
+    assert np.all(np.diff(grid.loading_rate_20_80, axis=1) > 0), grid.loading_rate_20_80_bw
 
 
 def test_sole_tangent_stiffness_is_the_laws_derivative():
@@ -259,3 +272,15 @@ def test_footwear_effect_criterion():
         fb.footwear_effect([1000.0])
     with pytest.raises(ValueError, match="peaks"):
         fb.footwear_effect([1000.0, float("nan")])
+
+
+def test_unit_readings_refine_the_grid_only_where_the_grf_is_not_resolved():
+    readings = {"as inferred": {}, "k_s in MN/m": {"k_s": 1e3}}
+    out = {r.label: r for r in fb.ly_unit_readings(3, 4, readings=readings)}
+    assert out["as inferred"].dt == fb.DT
+    stiff = out["k_s in MN/m"]
+    assert stiff.dt < fb.DT                       # the 0.1 ms grid misses its first spike
+    r = fb.ly_simulate(3, 4, dt=stiff.dt, k_s=stiff.overrides["k_s"])
+    assert stiff.max_grf == pytest.approx(float(r.grf.max()), rel=1e-12)
+    with pytest.raises(SimulationError):
+        fb.ly_simulate(3, 4, k_s=stiff.overrides["k_s"])      # as the refinement found

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from runimpact import scorecard
+from runimpact import metrics, scorecard
 from runimpact.constants import G
+from runimpact.models import PreloadedMSDModel
 from runimpact.studies import liu_nigg as ln
 
 
@@ -64,7 +65,7 @@ def test_sweep_metrics_equal_single_runs(kwargs):
 def test_condition_arrays_put_the_four_conditions_in_one_sweep():
     s = ln.sweep_ln(ln.condition_arrays(tuple(ln.CONDITIONS)))
     for i, c in enumerate(ln.CONDITIONS):
-        assert s.metrics[i].fzi == pytest.approx(ln.impact_peak(ln.simulate_ln(c)).value, rel=1e-9)
+        assert s.metrics[i].fzi == pytest.approx(ln.fzi_peak(ln.simulate_ln(c)).value, rel=1e-9)
 
 
 def test_coupling_sweep_grid_and_trends():
@@ -76,8 +77,8 @@ def test_coupling_sweep_grid_and_trends():
     assert sw[1].fzi_bw[1, 1] == pytest.approx(typ.fzi_bw, rel=1e-9)
     assert sw[2].fzi_bw[1, 1] == pytest.approx(typ.fzi_bw, rel=1e-9)
     # hard1 and hard2 are the low corners
-    assert sw[1].fzi_bw[0, 0] * typ.bw == pytest.approx(ln.impact_peak(ln.simulate_ln("hard1")).value)
-    assert sw[2].fzi_bw[0, 0] * typ.bw == pytest.approx(ln.impact_peak(ln.simulate_ln("hard2")).value)
+    assert sw[1].fzi_bw[0, 0] * typ.bw == pytest.approx(ln.fzi_peak(ln.simulate_ln("hard1")).value)
+    assert sw[2].fzi_bw[0, 0] * typ.bw == pytest.approx(ln.fzi_peak(ln.simulate_ln("hard2")).value)
     for s in sw.values():       # Fzi rises with the damping, a_z falls (Nigg & Liu's trends)
         assert np.all(np.diff(s.fzi_bw, axis=1) > 0)
         assert np.all(np.diff(s.az_g, axis=1) < 0)
@@ -85,20 +86,49 @@ def test_coupling_sweep_grid_and_trends():
         ln.coupling_sweeps({3: grid[1]})
 
 
-def test_impact_metrics_definitions_on_a_synthetic_curve():
+def test_ln_metrics_definitions_on_a_synthetic_curve():
     t = np.linspace(0.0, 0.1, 1001)
     f = 1000.0 * np.sin(np.pi * t / 0.02) ** 2 * (t < 0.02) + 1500.0 * np.sin(np.pi * t / 0.2)
     x = np.zeros((t.size, 4))
     x[:, 2] = 0.05 + 0.01 * np.sin(np.pi * t / 0.1)      # m3 starts at 5 cm (preload)
     a = np.zeros((t.size, 4))
     a[:, 0] = -30.0 * np.sin(np.pi * t / 0.1)            # upward = decelerating
-    m = ln.impact_metrics(t, f, x, a, bw=700.0)
-    pk = ln.find_impact_peak(t, f)
+    m = ln.ln_metrics(t, f, x, a, body_weight=700.0)
+    pk = metrics.impact_peak(t, f, rule="simulated")
     assert m.fzi == pk.value and m.t_fzi == pk.time
+    assert m.impact == metrics.impact_metrics(t, f, 700.0, rule="simulated")   # one record type
     assert m.az == pytest.approx(30.0, rel=1e-6) and m.az_g == pytest.approx(30.0 / G, rel=1e-6)
     assert m.dz == pytest.approx(0.01, rel=1e-6)           # from the touchdown position
     assert m.fzi_bw == pytest.approx(pk.value / 700.0)
-    assert m.gzi_mean == pytest.approx(pk.value / pk.time / 1e3)
+    assert m.gzi_mean == pytest.approx(pk.value / pk.time)            # N/s
+    assert m.gzi_2080 == pytest.approx(metrics.loading_rate_20_80(t, f, peak=pk))   # N/s
+    # no impact peak: said by the record, numbers NaN
+    smooth = ln.ln_metrics(t, 1500.0 * np.sin(np.pi * (t + 1e-3) / 0.2), x, a, body_weight=700.0)
+    assert not smooth.impact.found and math.isnan(smooth.fzi) and math.isnan(smooth.gzi_max)
+
+
+def test_loading_rates_are_in_newtons_per_second():
+    r = ln.simulate_ln("hard")
+    m = ln.result_metrics(r)
+    pk = ln.fzi_peak(r)
+    assert m.gzi_max == pytest.approx(metrics.loading_rate_max(r.t, r.grf, until=pk.time))
+    assert 1e4 < m.gzi_2080 < m.gzi_max < 1e6            # tens to hundreds of kN/s
+    lrd = ln.loading_rate_definitions(conditions=("hard",), grids=(1e-4,), windows=(1e-3,))
+    assert lrd["max dF/dt, 0.1 ms grid"]["hard"] == pytest.approx(m.gzi_max, rel=1e-9)
+    assert lrd["20-80 % of the rise"]["hard"] == pytest.approx(m.gzi_2080, rel=1e-12)
+    # the explorer and the scorecard display N/ms
+    ex = ln.LNExplorer(k1=(6.0,), c1=(300.0,), k2=(6.0,), c2=(650.0,), v0=(0.6,), shoes=("hard",))
+    d = ex("hard", 6.0, 300.0, 6.0, 650.0, 0.6)["metrics"]
+    assert d["loading rate 20-80 % (N/ms)"] == pytest.approx(m.gzi_2080 / 1e3, rel=1e-9)
+
+
+def test_fzi_peak_raises_without_an_impact_peak():
+    r = ln.simulate_ln("hard")
+    assert ln.fzi_peak(r) == metrics.impact_peak(r.t, r.grf, rule="simulated")
+    flat = type("R", (), {"t": r.t, "grf": 1000.0 * np.sin(np.pi * (r.t + 1e-3) / 0.3),
+                          "model": r.model})()
+    with pytest.raises(ValueError, match="has no impact peak"):
+        ln.fzi_peak(flat)
 
 
 # ------------------------------------------------------------------ independent integrator
@@ -147,8 +177,8 @@ def test_fzi_elasticities_of_the_model_have_the_published_signs():
     assert e["c1"] > 0 and e["c2"] > 0           # Fzi increases with the damping (Fig 4)
     # a direct central difference agrees
     base = ln.ln_model().params["c2"]
-    lo = ln.impact_peak(ln.simulate_ln("hard", c2=0.9 * base)).value
-    hi = ln.impact_peak(ln.simulate_ln("hard", c2=1.1 * base)).value
+    lo = ln.fzi_peak(ln.simulate_ln("hard", c2=0.9 * base)).value
+    hi = ln.fzi_peak(ln.simulate_ln("hard", c2=1.1 * base)).value
     assert e["c2"] == pytest.approx(ln.elasticity(lo, hi, 0.1), rel=1e-9)
 
 
@@ -205,7 +235,7 @@ def test_explorer_points_equal_single_runs():
     assert len(ex) == 2
     d = ex("hard", 6.0, 300.0, 6.0, 650.0, 0.6)
     r = ln.simulate_ln("hard")
-    assert d["metrics"]["impact peak (N)"] == pytest.approx(ln.impact_peak(r).value, rel=1e-9)
+    assert d["metrics"]["impact peak (N)"] == pytest.approx(ln.fzi_peak(r).value, rel=1e-9)
     assert d["x"][-1] == pytest.approx(100.0)
     np.testing.assert_allclose(d["curves"]["GRF"], r.grf[r.t <= 0.1 + 1e-12] / r.body_weight(),
                                rtol=1e-9, atol=1e-12)
@@ -213,18 +243,36 @@ def test_explorer_points_equal_single_runs():
         ex("hard", 7.0, 300.0, 6.0, 650.0, 0.6)
 
 
-def test_published_constants_match_the_targets_file():
-    try:
-        rows = {t.id: t for t in scorecard.load_targets()}
-    except FileNotFoundError:
-        pytest.skip("no targets file")
-    for c, v in ln.PUBLISHED_FZI.items():
-        assert scorecard.parse_published(rows[f"nl99.{c}.impact_peak"]) == v
-    assert scorecard.parse_published(rows["nl99.hard.loading_rate"]) == ln.PUBLISHED_GZI["hard"]
-    assert scorecard.parse_published(rows["nl99.soft.loading_rate"]) == ln.PUBLISHED_GZI["soft"]
-    assert scorecard.parse_published(rows["ln00.hard.impact_peak"]) == ln.LN00_PEAK[0]
-    for key in ("fzi", "az", "dz"):
-        assert scorecard.parse_published(rows[f"nl99.sweep.{key}_range"]) == ln.PUBLISHED_RANGES[key]
+def test_published_values_are_read_from_the_targets_file(tmp_path, monkeypatch):
+    rows = {t.id: t for t in scorecard.load_targets()}
+    pub = ln.published_fzi()
+    for c in ln.CONDITIONS:
+        assert pub[c] == scorecard.parse_published(rows[f"nl99.{c}.impact_peak"])
+    gzi = ln.published_gzi()                                  # N/s, printed in N/ms
+    assert gzi["hard"] == 1e3 * scorecard.parse_published(rows["nl99.hard.loading_rate"])
+    assert gzi["soft"] == 1e3 * scorecard.parse_published(rows["nl99.soft.loading_rate"])
+    assert gzi["hard1"] == gzi["hard2"] == 1e3 * scorecard.parse_published(
+        rows["nl99.hard12.loading_rate"])
+    assert ln.published_ln00_peak() == scorecard.parse_published(rows["ln00.hard.impact_peak"])
+    for key, rng in ln.published_ranges().items():
+        assert rng == scorecard.parse_published(rows[f"nl99.sweep.{key}_range"])
+    # nothing is typed here: another targets file gives other values
+    src = scorecard.find_targets()
+    text = src.read_text(encoding="utf-8").replace(
+        "nl99.hard.impact_peak,nigg-liu-1999,Results + Fig 2b,vertical impact force peak Fzi hard "
+        "shoe typical system,1339,", "nl99.hard.impact_peak,nigg-liu-1999,Results + Fig 2b,vertical "
+        "impact force peak Fzi hard shoe typical system,1234,")
+    assert "1234" in text
+    other = tmp_path / "reproduction-targets.csv"
+    other.write_text(text, encoding="utf-8")
+    monkeypatch.setenv(scorecard.TARGETS_ENV, str(other))
+    assert ln.published_fzi()["hard"] == 1234.0
+
+
+def test_preload_uses_the_models_transform():
+    m = ln.ln_model("hard", preload=1.0)
+    assert isinstance(m, PreloadedMSDModel) and m.preload == 1.0
+    assert not isinstance(ln.ln_model("hard"), PreloadedMSDModel)
 
 
 def test_scorecard_rows_of_the_chapter():

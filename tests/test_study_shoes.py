@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from runimpact import scorecard
+from runimpact.models import mass_on_contact
 from runimpact.contact import LinearContact, LiuNiggContact
 from runimpact.studies import shoes as sh
 
@@ -91,6 +92,20 @@ def test_pendulum_model_checks():
         sh.shoe("wright-medium")
     m = sh.pendulum_model("wright-hard")
     assert m.gravity is False and m.n == 1
+
+
+def test_pendulum_model_is_a_mass_on_the_shoes_contact_law():
+    s = sh.shoe("ln-soft")
+    m = sh.pendulum_model(s, mass=8.0, velocity=1.2)
+    generic = mass_on_contact(s.law, dict(s.values), mass=8.0, velocity=1.2)
+    assert m.equations().W == generic.equations().W and m.values() == generic.values()
+    assert m.elements == generic.elements and m.bodies[0].mass == "m"
+
+
+def test_mh_slopes_are_read_from_the_targets_file():
+    slopes = sh.mh_slopes()
+    assert list(slopes) == ["softer", "normal", "harder"]
+    assert list(slopes.values()) == [1e3 * v for v in scorecard.published("mh09.shoe.slopes")]
 
 
 # ---------------------------------------------------------------------------

@@ -30,7 +30,8 @@ import sympy as sm
 import runimpact as ri
 from runimpact.constants import G
 from runimpact.studies import two_three_body as tt
-from runimpact.studies.liu_nigg import find_impact_peak
+from runimpact.metrics import impact_peak
+from runimpact.models import with_gravity
 
 
 # ------------------------------------------------------------------ eq 10 and modes
@@ -70,33 +71,15 @@ def test_eq10_reproduces_the_printed_c2_only_with_the_uncoupled_frequency():
 
 
 # ------------------------------------------------------------------ gravity variant
-def test_with_gravity_adds_the_weights_to_W_only():
-    base = ri.model("mizrahi-susak")
-    var = tt.with_gravity(base)
-    s = var.symbol
-    eb, ev = base.equations(), var.equations()
-    assert eb.W == sm.zeros(2, 1)
-    assert ev.W == sm.Matrix([s("m1") * s("g"), s("m2") * s("g")])
-    assert ev.M == eb.M and ev.C == eb.C and ev.K == eb.K
-    assert var.params["g"] == G and var.gravity and not base.gravity
-    assert tt.with_gravity(var) is var and tt.with_gravity(base, False) is base
-    off = tt.with_gravity(ri.model("derrick"), False)
-    assert off.equations().W == sm.zeros(2, 1)
-    with pytest.raises(TypeError, match="MSDModel"):
-        tt.with_gravity(ri.model("spring-mass-2d"))
-    with pytest.raises(ValueError, match="^g "):
-        tt.with_gravity(base, g=-1.0)
-
-
-def test_gravity_variant_settles_at_the_static_deflection():
-    m = tt.with_gravity(ri.model("mizrahi-susak", m1=10.0, m2=62.0))
-    p = m.params
-    r = ri.simulate(m, 6.0, dt=1e-3)
-    assert r.status == 0                                    # never takes off
-    x1, x2 = r.x[-1]
-    assert x1 == pytest.approx((p["m1"] + p["m2"]) * G / p["k1"], rel=1e-4)
-    assert x2 - x1 == pytest.approx(p["m2"] * G / p["k2"], rel=1e-3)
-    assert r.grf[-1] == pytest.approx(r.body_weight(), rel=1e-4)
+def test_mizrahi_readings_use_the_models_gravity_transform():
+    readings = tt.mizrahi_readings("A", t_end=0.05)
+    assert [r.gravity for r in readings] == [False, True, False, True]
+    for r in readings:
+        assert r.model.gravity is r.gravity
+        if r.gravity:
+            assert r.model.notes[-1].startswith("Variant built by with_gravity()")
+    with_g = readings[1].model
+    assert with_g.equations().W == with_gravity(readings[0].model).equations().W
 
 
 def test_elastic_landing_without_gravity_conserves_energy():
@@ -142,7 +125,7 @@ def test_ozguven_impact_peak_lost_near_half_critical_damping():
 
 def test_kim_static_compression():
     assert tt.static_compression(ri.model("kim")) == pytest.approx(55.0 * G / 50.0, rel=1e-12)
-    assert tt.static_compression(ri.model("kim", k1=tt.KIM_K1_PLAUSIBLE)) == pytest.approx(55.0 * G / 214e3)
+    assert tt.static_compression(ri.model("kim", k1=tt.kim_k1_plausible())) == pytest.approx(55.0 * G / 214e3)
     with pytest.raises(ValueError, match="k1"):
         tt.static_compression(ri.model("kim", k1=0.0))
 
@@ -183,7 +166,7 @@ def test_threshold_separates_one_and_two_peaks():
     assert th.value == b and a < b <= a * (1 + 1.01e-3)
     for k1, expected in ((a, False), (b, True)):
         r = ri.simulate(m.with_params(k1=k1), tt.T_END)
-        assert (find_impact_peak(r.t, r.grf) is not None) == expected
+        assert (impact_peak(r.t, r.grf, rule="simulated") is not None) == expected
     assert 50e3 < th.value < 65e3
     low = tt.first_two_peaks(m, "k1", 100e3, 200e3, n=3)
     assert low.at_bound and low.value == 100e3 and low.bracket is None
@@ -217,7 +200,7 @@ def test_two_peak_map_agrees_with_single_runs():
             if r.stance_time is not None and r.stance_time < 0.1:
                 assert mp.kind[j, i] == 3
                 continue
-            ip = find_impact_peak(r.t, r.grf)
+            ip = impact_peak(r.t, r.grf, rule="simulated")
             assert (mp.kind[j, i] in (1, 2)) == (ip is not None)
             if ip is not None:
                 assert mp.impact_bw[j, i] == pytest.approx(ip.value / r.body_weight(), rel=1e-6)

@@ -19,16 +19,20 @@ data in another convention (e.g. the Y-up laboratory frame of the RBDS
 markers, :mod:`runimpact.data`) are converted before they come here.
 
 Inputs are validated: arrays must be 1-D, of the same length, finite; masses,
-lengths, times and speeds must be positive.  A violation raises
-:class:`ValueError` whose message begins with the name of the parameter.
+lengths, times and speeds must be positive; a force curve measured for its
+peaks, rates or stiffness must have positive force and must not be mostly
+negative (a sign-flipped GRF).  A violation raises :class:`ValueError` whose
+message begins with the name of the parameter.
 
 Definitions chosen here (each is documented in its function):
 
 - **impact peak** -- the first local maximum of the curve whose topographic
   prominence is at least ``min_prominence`` (default 2 %) of the curve's
   maximum, occurring within ``max_time`` (default 0.1 s) of touchdown and
-  before the global (active) maximum; ``None`` when there is none
-  (:func:`impact_peak`).
+  before the global (active) maximum (``rule="measured"``) or, for model
+  curves whose impact peak may exceed the active peak, followed by another
+  such maximum (``rule="simulated"``); ``None`` when there is none
+  (:func:`impact_peak`, the library's one definition).
 - **active peak** -- the maximum after the impact peak, which for the default
   rule is the global maximum of stance (:func:`active_peak`).
 - **impact transient** -- the impact peak, or else a *shoulder* of the rise
@@ -37,7 +41,11 @@ Definitions chosen here (each is documented in its function):
   (:func:`impact_transient`).
 - **loading rates** [N/s] -- instantaneous maximum of dF/dt before the impact
   peak, mean slope over a window, and the 20--80 % slope of the rise to the
-  impact peak (active peak when there is no impact peak).
+  impact peak (active peak when there is no impact peak).  Every loading
+  rate of the library is returned in N/s; ``*_bw`` values are divided by
+  the body weight (so a rate ``*_bw`` is in BW/s, an impulse in BW s).
+- **impact metrics** -- the impact peak (or shoulder) of one curve with its
+  time and loading rates (:func:`impact_metrics`, :class:`ImpactMetrics`).
 - **vertical stiffness** -- ``F_max / dy`` (McMahon & Cheng 1990), with the
   centre-of-mass displacement from double integration of the force, from a
   half-sine model of the force (Morin et al. 2005), or from the period of the
@@ -79,10 +87,13 @@ __all__ = [
     "COMTrajectory",
     "MorinEstimate",
     "StanceMetrics",
+    "ImpactMetrics",
+    "IMPACT_RULES",
     "impact_peak",
     "active_peak",
     "Transient",
     "impact_transient",
+    "impact_metrics",
     "loading_rate_max",
     "loading_rate_mean",
     "loading_rate_20_80",
@@ -217,6 +228,19 @@ def _curve(t, x, name: str = "f") -> tuple[np.ndarray, np.ndarray]:
     return t, x
 
 
+def _grf(t, f, name: str = "f") -> tuple[np.ndarray, np.ndarray]:
+    """Validated time and vertical GRF: a curve of positive (upward) force."""
+    t, f = _curve(t, f, name)
+    fmax, fmin = float(np.max(f)), float(np.min(f))
+    if fmin < -fmax:
+        raise ValueError(
+            f"{name} is mostly negative (min {fmin:.4g} N, max {fmax:.4g} N): the vertical ground "
+            f"reaction force is positive upward; is its sign flipped?")
+    if fmax <= 0.0:
+        raise ValueError(f"{name} has no positive force (max {fmax:.4g} N): not a stance curve")
+    return t, f
+
+
 def _crossing_up(t: np.ndarray, f: np.ndarray, level: float, stop: int) -> float:
     """Time of the first upward crossing of ``level`` in ``f[:stop+1]`` (linear)."""
     above = np.nonzero(f[: stop + 1] >= level)[0]
@@ -234,39 +258,59 @@ def _crossing_up(t: np.ndarray, f: np.ndarray, level: float, stop: int) -> float
 # ---------------------------------------------------------------------------
 
 
+#: The impact-peak rules of :func:`impact_peak`.
+IMPACT_RULES = ("measured", "simulated")
+
+
 def impact_peak(
     t,
     f,
     *,
+    rule: str = "measured",
     min_prominence: float = IMPACT_MIN_PROMINENCE,
     max_time: float | None = IMPACT_MAX_TIME,
-    allow_above_active: bool = False,
 ) -> Peak | None:
     """Impact (passive) peak of a stance curve, or ``None`` if it has none.
+
+    This is the library's one definition of the impact peak; every chapter
+    and study uses it (with one of the two rules below).
 
     The local maxima of ``f`` are found with :func:`scipy.signal.find_peaks`
     and kept when their topographic prominence is at least
     ``min_prominence * max(f)``.  For the impact peak, which rises from
     touchdown, the prominence is the drop from the peak to the trough that
-    separates it from the (higher) active peak.  The impact peak is the
-    **first** kept maximum that
+    separates it from the (higher) active peak.
+
+    ``rule="measured"`` (default): the impact peak is the **first** kept
+    maximum, if it
 
     - occurs within ``max_time`` of touchdown (``t[0]``), and
-    - lies before the global maximum of the curve (the active peak).
+    - lies before the global maximum of the curve (the active peak) and
+      below it.
 
     A curve without such a maximum -- a half sine, a forefoot or midfoot
     strike whose rise only shows a shoulder (an inflection, not a maximum),
     or a rise whose wiggles are smaller than the threshold -- has no impact
-    peak and ``None`` is returned.  This follows the usual description of the
-    rearfoot-strike curve as a distinct first peak followed by a dip and the
-    active peak (Cavanagh & Lafortune 1980).
+    peak.  This follows the usual description of the rearfoot-strike curve
+    as a distinct first peak followed by a dip and the active peak
+    (Cavanagh & Lafortune 1980).
+
+    ``rule="simulated"``: the measured rule or, when it finds no peak, the
+    first kept maximum within ``max_time`` that is **followed by another
+    kept maximum** (an impact peak higher than the rest of the record).
+    Use it for simulated curves (stiff heel, hard ground, hard landings)
+    whose impact peak can exceed the active peak.  For a passive landing
+    that does not take off, the first maximum of its damped bouncing can
+    pass for an impact peak: restrict the curve to the first bounce.
 
     Parameters
     ----------
     t : array_like, shape (n,)
         Time, t [s], strictly increasing; ``t[0]`` is touchdown.
     f : array_like, shape (n,)
-        Vertical ground reaction force, f [N].
+        Vertical ground reaction force, f [N], positive upward.
+    rule : {"measured", "simulated"}, optional
+        Which maxima count (see above); default ``"measured"``.
     min_prominence : float, optional
         Smallest prominence of the impact peak as a fraction of ``max(f)``
         [-], default 0.02 (about 0.05 body weights for an active peak of
@@ -276,40 +320,36 @@ def impact_peak(
         Latest time of the impact peak after touchdown [s], default 0.1 s
         (measured impact peaks occur 20--50 ms after touchdown); ``None``
         for no limit.
-    allow_above_active : bool, optional
-        If true, an impact peak higher than the later active peak is also
-        accepted: the impact peak is then the first kept maximum within
-        ``max_time`` that is followed by another kept maximum.  Use this for
-        simulated curves (stiff heel, hard ground) whose impact peak can
-        exceed the active peak.  Default false (the rule above).
 
     Returns
     -------
     Peak or None
-        ``Peak(time [s], value [N], index)`` of the impact peak, or ``None``.
+        ``Peak(time [s], value [N], index)`` of the impact peak (its time is
+        a sample instant, not interpolated), or ``None``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``rule``, a bad threshold, or a curve that is not a
+        GRF (no positive force, or mostly negative: sign flipped).
     """
-    t, f = _curve(t, f)
+    if rule not in IMPACT_RULES:
+        raise ValueError(f"rule must be one of {IMPACT_RULES}, got {rule!r}")
+    t, f = _grf(t, f)
     min_prominence = _nonnegative("min_prominence", min_prominence)
     if max_time is not None:
         max_time = _positive("max_time", max_time)
     fmax = float(np.max(f))
-    if fmax <= 0.0:
-        return None
     peaks, _ = signal.find_peaks(f, prominence=max(min_prominence * fmax, np.finfo(float).tiny))
     if peaks.size == 0:
         return None
-    i_max = int(np.argmax(f))
-    for k, i in enumerate(peaks):
-        i = int(i)
-        if max_time is not None and t[i] - t[0] > max_time:
-            return None
-        if allow_above_active:
-            if k + 1 < peaks.size:
-                return Peak(float(t[i]), float(f[i]), i)
-            return None
-        if i < i_max and f[i] < fmax:
-            return Peak(float(t[i]), float(f[i]), i)
+    i = int(peaks[0])
+    if max_time is not None and t[i] - t[0] > max_time:
         return None
+    if i < int(np.argmax(f)) and f[i] < fmax:
+        return Peak(float(t[i]), float(f[i]), i)
+    if rule == "simulated" and peaks.size > 1:
+        return Peak(float(t[i]), float(f[i]), i)
     return None
 
 
@@ -341,7 +381,7 @@ def active_peak(t, f, *, impact: Peak | None | bool = True, **impact_kwargs) -> 
     Peak
         ``Peak(time [s], value [N], index)``.
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     if impact is True:
         impact = impact_peak(t, f, **impact_kwargs)
     elif impact is False:
@@ -387,6 +427,8 @@ def impact_transient(
     t,
     f,
     *,
+    rule: str = "measured",
+    min_force: float = 0.0,
     min_prominence: float = IMPACT_MIN_PROMINENCE,
     max_time: float | None = IMPACT_MAX_TIME,
     max_slope_fraction: float = 0.25,
@@ -397,15 +439,24 @@ def impact_transient(
     -- the force keeps rising, but the rise almost stops -- rather than as a
     local maximum.  This function returns
 
-    1. the impact peak of :func:`impact_peak` (``kind="peak"``) if there is
-       one, else
+    1. the impact peak of :func:`impact_peak` by its measured rule
+       (``kind="peak"``) if there is one, else
     2. the first local minimum of the loading rate ``dF/dt``
        (:func:`numpy.gradient`) after its maximum, within ``max_time`` of
        touchdown and before the active peak, where ``dF/dt`` has fallen to
        at most ``max_slope_fraction`` of that maximum (``kind="shoulder"``),
        else
-    3. ``None`` (a smooth rise whose slope decreases monotonically, such as
+    3. with ``rule="simulated"``, an impact peak higher than the rest of the
+       record (the second half of :func:`impact_peak`'s simulated rule,
+       ``kind="peak"``), else
+    4. ``None`` (a smooth rise whose slope decreases monotonically, such as
        a half sine or a spring--mass force).
+
+    With ``min_force > 0`` the search starts at the first sample where the
+    force reaches ``min_force`` (still within ``max_time`` of ``t[0]``), so
+    that the first instants of a contact law whose loading rate is
+    unbounded at touchdown (a damping term ``x^d v^e`` with ``d < 1``) do
+    not count as a shoulder.
 
     Parameters
     ----------
@@ -413,6 +464,10 @@ def impact_transient(
         Time, t [s], strictly increasing; ``t[0]`` touchdown.
     f : array_like, shape (n,)
         Vertical ground reaction force, f [N].
+    rule : {"measured", "simulated"}, optional
+        Rule of the impact peak (:func:`impact_peak`), default ``"measured"``.
+    min_force : float, optional
+        Force from which the transient is searched, F_min [N], default 0.
     min_prominence : float, optional
         Passed to :func:`impact_peak` [-].
     max_time : float or None, optional
@@ -424,13 +479,52 @@ def impact_transient(
     Returns
     -------
     Transient or None
-        ``Transient(time [s], value [N], index, kind)``.
+        ``Transient(time [s], value [N], index, kind)``; ``index`` counts
+        from ``t[0]``.
     """
-    t, f = _curve(t, f)
+    return _transient(t, f, rule=rule, shoulders=True, min_force=min_force,
+                      min_prominence=min_prominence, max_time=max_time,
+                      max_slope_fraction=max_slope_fraction)
+
+
+def _transient(t, f, *, rule, shoulders, min_force, min_prominence, max_time,
+               max_slope_fraction) -> Transient | None:
+    """Impact peak (or, with ``shoulders``, shoulder) searched from ``min_force`` on."""
+    if rule not in IMPACT_RULES:
+        raise ValueError(f"rule must be one of {IMPACT_RULES}, got {rule!r}")
+    t, f = _grf(t, f)
     max_slope_fraction = _nonnegative("max_slope_fraction", max_slope_fraction)
+    min_force = _nonnegative("min_force", min_force)
+    if max_time is not None:
+        max_time = _positive("max_time", max_time)
+    if min_force > 0.0:
+        above = np.flatnonzero(f >= min_force)
+        if above.size == 0 or above[0] >= t.size - 3:
+            return None
+        i0 = int(above[0])
+        if i0 > 0:
+            rest = None if max_time is None else max_time - float(t[i0] - t[0])
+            if rest is not None and rest <= 0.0:
+                return None
+            tr = _transient(t[i0:], f[i0:], rule=rule, shoulders=shoulders, min_force=0.0,
+                            min_prominence=min_prominence, max_time=rest,
+                            max_slope_fraction=max_slope_fraction)
+            return None if tr is None else Transient(tr.time, tr.value, tr.index + i0, tr.kind)
     p = impact_peak(t, f, min_prominence=min_prominence, max_time=max_time)
     if p is not None:
         return Transient(p.time, p.value, p.index, "peak")
+    if shoulders:
+        sh = _shoulder(t, f, max_time, max_slope_fraction)
+        if sh is not None:
+            return sh
+    if rule == "simulated":
+        p = impact_peak(t, f, rule="simulated", min_prominence=min_prominence, max_time=max_time)
+        if p is not None:
+            return Transient(p.time, p.value, p.index, "peak")
+    return None
+
+
+def _shoulder(t, f, max_time, max_slope_fraction) -> Transient | None:
     i_act = int(np.argmax(f))
     dfdt = np.gradient(f, t)
     last = i_act if max_time is None else min(i_act, int(np.searchsorted(t, t[0] + max_time, "right")))
@@ -481,7 +575,7 @@ def loading_rate_max(t, f, *, until: float | None = None) -> float:
     float
         Maximum loading rate [N/s].
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     if until is None:
         until = _rise_peak(t, f)[0].time
     else:
@@ -513,7 +607,7 @@ def loading_rate_mean(t, f, t0: float, t1: float) -> float:
     float
         Mean loading rate [N/s].
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     t0 = _finite("t0", t0)
     t1 = _finite("t1", t1)
     if not t1 > t0:
@@ -556,20 +650,162 @@ def loading_rate_20_80(t, f, *, peak: Peak | None = None) -> float:
     float
         Average loading rate [N/s].
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     if peak is None:
         peak = _rise_peak(t, f)[0]
     i_p = int(peak.index)
+    if i_p == 0:
+        raise ValueError("peak lies at touchdown (index 0): the force has no rise to a peak")
     if not 0 < i_p < t.size:
-        raise ValueError(f"peak index must lie inside the curve, got {i_p}")
+        raise ValueError(f"peak index must lie inside the curve (0 < index < {t.size}), got {i_p}")
     f_td = float(f[0])
     rise = float(f[i_p]) - f_td
     if rise <= 0.0:
-        raise ValueError("peak must be higher than the force at touchdown f[0]")
+        raise ValueError(f"peak ({float(f[i_p]):.4g} N) must be higher than the force at "
+                         f"touchdown f[0] = {f_td:.4g} N")
     lo, hi = f_td + 0.2 * rise, f_td + 0.8 * rise
     t20 = _crossing_up(t, f, lo, i_p)
     t80 = _crossing_up(t, f, hi, i_p)
     return float((hi - lo) / (t80 - t20))
+
+
+# ---------------------------------------------------------------------------
+# the impact of one curve
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ImpactMetrics:
+    """The impact of one GRF curve: its impact peak and the loading rates up to it.
+
+    Returned by :func:`impact_metrics`.  When the curve has no impact peak
+    (or shoulder), ``kind`` is ``None``, ``index`` is -1 and every number
+    but ``body_weight`` is NaN: the record says so explicitly, and sweeps
+    can use NaN-aware reductions over many runs.
+
+    Attributes
+    ----------
+    kind : str or None
+        ``"peak"`` (a local maximum, :func:`impact_peak`), ``"shoulder"``
+        (:func:`impact_transient`) or ``None`` (no impact).
+    peak : float
+        Impact peak force, F_i [N].
+    time : float
+        Its time after touchdown, t_i - t[0] [s] (a sample instant).
+    index : int
+        Its sample index.
+    loading_rate_20_80 : float
+        Mean slope from 20 % to 80 % of the rise to the peak
+        (:func:`loading_rate_20_80`) [N/s].
+    loading_rate_max : float
+        Largest instantaneous dF/dt up to the peak (:func:`loading_rate_max`;
+        grid-dependent when dF/dt is unbounded at touchdown) [N/s].
+    loading_rate_mean : float
+        Mean rate from touchdown to the peak, (F_i - f[0]) / (t_i - t[0]) [N/s].
+    body_weight : float
+        Body weight, BW = m g [N], for the ``*_bw`` properties.
+    """
+
+    kind: str | None
+    peak: float
+    time: float
+    index: int
+    loading_rate_20_80: float
+    loading_rate_max: float
+    loading_rate_mean: float
+    body_weight: float
+
+    @property
+    def found(self) -> bool:
+        """Whether the curve has an impact peak (or shoulder)."""
+        return self.kind is not None
+
+    @property
+    def peak_bw(self) -> float:
+        """Impact peak in body weights, F_i / BW [-]."""
+        return self.peak / self.body_weight
+
+    @property
+    def loading_rate_20_80_bw(self) -> float:
+        """20--80 % loading rate in body weights per second [1/s] (BW/s)."""
+        return self.loading_rate_20_80 / self.body_weight
+
+    @property
+    def loading_rate_max_bw(self) -> float:
+        """Maximum loading rate in body weights per second [1/s] (BW/s)."""
+        return self.loading_rate_max / self.body_weight
+
+    @property
+    def loading_rate_mean_bw(self) -> float:
+        """Mean loading rate from touchdown in body weights per second [1/s] (BW/s)."""
+        return self.loading_rate_mean / self.body_weight
+
+    def as_dict(self) -> dict:
+        """The fields as a plain dict."""
+        return asdict(self)
+
+
+def impact_metrics(
+    t,
+    f,
+    body_weight: float,
+    *,
+    rule: str = "measured",
+    shoulders: bool = False,
+    min_force: float = 0.0,
+    min_prominence: float = IMPACT_MIN_PROMINENCE,
+    max_time: float | None = IMPACT_MAX_TIME,
+) -> ImpactMetrics:
+    """Impact peak, its time and the loading rates of one GRF curve.
+
+    The impact is :func:`impact_peak` by ``rule`` or, with ``shoulders``,
+    :func:`impact_transient` (a peak, else a shoulder of the rise, else,
+    for ``rule="simulated"``, a peak above the rest of the record); with
+    ``min_force`` the search starts where the force first reaches it.  The
+    loading rates are measured from touchdown, ``t[0]``, to that point.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Time, t [s], strictly increasing; ``t[0]`` is touchdown.
+    f : array_like, shape (n,)
+        Vertical ground reaction force, f [N].
+    body_weight : float
+        Body weight, BW = m g [N] (> 0).
+    rule : {"measured", "simulated"}, optional
+        Rule of the impact peak (:func:`impact_peak`), default
+        ``"measured"``; model curves use ``"simulated"``.
+    shoulders : bool, optional
+        Whether a shoulder of the rise counts as the impact
+        (:func:`impact_transient`), default false.
+    min_force : float, optional
+        Force from which the impact is searched, F_min [N], default 0.
+    min_prominence : float, optional
+        Passed to :func:`impact_peak` [-].
+    max_time : float or None, optional
+        Latest time of the impact after touchdown [s], default 0.1 s.
+
+    Returns
+    -------
+    ImpactMetrics
+        ``kind=None`` and NaN numbers when the curve has no impact.
+    """
+    t, f = _grf(t, f)
+    bw = _positive("body_weight", body_weight)
+    tr = _transient(t, f, rule=rule, shoulders=bool(shoulders), min_force=min_force,
+                    min_prominence=min_prominence, max_time=max_time, max_slope_fraction=0.25)
+    if tr is None or tr.index == 0:
+        nan = math.nan
+        return ImpactMetrics(None, nan, nan, -1, nan, nan, nan, bw)
+    i = int(tr.index)
+    peak = Peak(float(t[i]), float(f[i]), i)
+    t_rise = float(t[i] - t[0])
+    return ImpactMetrics(
+        kind=tr.kind, peak=peak.value, time=t_rise, index=i,
+        loading_rate_20_80=loading_rate_20_80(t, f, peak=peak),
+        loading_rate_max=loading_rate_max(t, f, until=peak.time),
+        loading_rate_mean=(peak.value - float(f[0])) / t_rise,
+        body_weight=bw)
 
 
 # ---------------------------------------------------------------------------
@@ -721,7 +957,7 @@ def effective_contact_time(t, f, mass: float, *, g: float = G) -> float:
     float
         Effective contact time, t_ce [s]; 0.0 if ``f`` never exceeds ``m g``.
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     mass = _positive("mass", mass)
     g = _positive("g", g)
     times = stance_phase_times(t, f, mass * g)
@@ -944,7 +1180,7 @@ def com_displacement(
         ``(y [m], v [m/s], v0 [m/s])``, y from the touchdown position,
         all positive downward.
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     mass = _positive("mass", mass)
     g = _positive("g", g)
     a = g - f / mass
@@ -999,7 +1235,7 @@ def vertical_stiffness_mcmahon(
     float
         Vertical stiffness, k_vert [N/m].
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     dy = float(np.max(traj.y))
     if dy <= 0.0:
@@ -1098,7 +1334,7 @@ def leg_stiffness_mcmahon(
     float
         Leg stiffness, k_leg [N/m].
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     dy = float(np.max(traj.y))
     if dy <= 0.0:
@@ -1241,9 +1477,12 @@ class StanceMetrics:
     """All measures of one stance curve (see :func:`stance_metrics`).
 
     Forces in [N], times in [s], rates in [N/s], stiffness in [N/m],
-    displacements in [m]; ``*_bw`` fields in body weights [-] and
-    ``*_bw_s`` in body weights per second [1/s].  Fields that do not apply
-    (no impact peak, no speed or leg length, no flight time) are ``None``.
+    displacements in [m]; a ``*_bw`` field is the same quantity divided by
+    the body weight: a force in body weights [-], a loading rate in body
+    weights per second [1/s], the impulse in body-weight seconds [s].  The
+    impact peak follows :func:`impact_peak`'s measured rule.  Fields that do
+    not apply (no impact peak, no speed or leg length, no flight time) are
+    ``None``.
     ``v0`` [m/s] is the vertical touchdown velocity, positive downward, and
     ``dy`` [m] the largest downward displacement of the centre of mass.
     """
@@ -1253,7 +1492,7 @@ class StanceMetrics:
     stance_time: float
     effective_contact_time: float
     impulse: float
-    impulse_bw_s: float
+    impulse_bw: float
     impact_peak_time: float | None
     impact_peak: float | None
     impact_peak_bw: float | None
@@ -1266,11 +1505,11 @@ class StanceMetrics:
     active_peak_bw: float
     loading_rate_peak: str
     loading_rate_max: float
-    loading_rate_max_bw_s: float
+    loading_rate_max_bw: float
     loading_rate_20_80: float
-    loading_rate_20_80_bw_s: float
+    loading_rate_20_80_bw: float
     loading_rate_20_80_transient: float | None
-    loading_rate_20_80_transient_bw_s: float | None
+    loading_rate_20_80_transient_bw: float | None
     v0: float
     v0_method: str
     dy: float
@@ -1339,8 +1578,16 @@ def stance_metrics(
     Returns
     -------
     StanceMetrics
+
+    Raises
+    ------
+    ValueError
+        For a curve that is not a GRF (no positive force, sign flipped), a
+        force that never exceeds the body weight (wrong ``mass``?) or gives
+        no downward centre-of-mass displacement (no stiffness can be
+        estimated), and for the parameter errors of the functions used.
     """
-    t, f = _curve(t, f)
+    t, f = _grf(t, f)
     mass = _positive("mass", mass)
     g = _positive("g", g)
     if (speed is None) != (leg_length is None):
@@ -1353,15 +1600,25 @@ def stance_metrics(
     lr_2080 = loading_rate_20_80(t, f, peak=rise)
     tr = impact_transient(t, f)
     lr_tr = None if tr is None else loading_rate_20_80(t, f, peak=Peak(tr.time, tr.value, tr.index))
+    t_ce = effective_contact_time(t, f, mass, g=g)
+    if t_ce <= 0.0:
+        raise ValueError(
+            f"mass = {mass:g} kg: the force never exceeds the body weight m g = {bw:.4g} N "
+            f"(max f = {float(np.max(f)):.4g} N), so the stance has no effective contact time "
+            f"and no stiffness; check the mass [kg] and the force [N]")
+    k_cav = vertical_stiffness_cavagna(mass, 2.0 * t_ce)
     traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     v0_method = "given" if v0 is not None else ("step" if flight_time is not None else "symmetric")
     dy = float(np.max(traj.y))
-    k_mc = float(np.max(f)) / dy if dy > 0 else float("nan")
-    t_ce = effective_contact_time(t, f, mass, g=g)
-    k_cav = vertical_stiffness_cavagna(mass, 2.0 * t_ce) if t_ce > 0 else float("nan")
+    if dy <= 0.0:
+        raise ValueError(
+            f"f gives no downward centre-of-mass displacement (largest dy = {dy:.3g} m) with "
+            f"v0 = {traj.v0:.3g} m/s ({v0_method}): no McMahon stiffness; check v0, flight_time "
+            f"and mass")
+    k_mc = float(np.max(f)) / dy
     tc = float(t[-1] - t[0])
     dL = k_leg = None
-    if speed is not None and dy > 0:
+    if speed is not None:
         dL = leg_compression(dy, speed, tc, leg_length)
         k_leg = float(np.max(f)) / dL
     morin = None
@@ -1374,7 +1631,7 @@ def stance_metrics(
         stance_time=stance_time(t, f, threshold),
         effective_contact_time=t_ce,
         impulse=J,
-        impulse_bw_s=J / bw,
+        impulse_bw=J / bw,
         impact_peak_time=None if ip is None else ip.time - float(t[0]),
         impact_peak=None if ip is None else ip.value,
         impact_peak_bw=None if ip is None else ip.value / bw,
@@ -1387,11 +1644,11 @@ def stance_metrics(
         active_peak_bw=ap.value / bw,
         loading_rate_peak=which,
         loading_rate_max=lr_max,
-        loading_rate_max_bw_s=lr_max / bw,
+        loading_rate_max_bw=lr_max / bw,
         loading_rate_20_80=lr_2080,
-        loading_rate_20_80_bw_s=lr_2080 / bw,
+        loading_rate_20_80_bw=lr_2080 / bw,
         loading_rate_20_80_transient=lr_tr,
-        loading_rate_20_80_transient_bw_s=None if lr_tr is None else lr_tr / bw,
+        loading_rate_20_80_transient_bw=None if lr_tr is None else lr_tr / bw,
         v0=traj.v0,
         v0_method=v0_method,
         dy=dy,

@@ -29,11 +29,20 @@ equations are nonlinear in the coordinates.
 
 Both kinds of model expose :meth:`system`, the first-order system handed to
 the code generator (:mod:`runimpact.codegen`) and the integrator.
+
+Model transforms build a variant of a declared MSD model, validated and
+with a note saying what was changed: :func:`with_gravity` (weights on or
+off), :func:`with_preload` (:class:`PreloadedMSDModel`: springs at a fraction
+of their static deflection, :func:`static_deflection`, at touchdown instead
+of unstretched), :func:`rigid_link` (two bodies merged by an infinitely stiff
+link) and :func:`mass_on_contact` (the one-body impact test: a mass striking
+a contact law).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
@@ -55,9 +64,24 @@ __all__ = [
     "System",
     "MSDModel",
     "SpringMassRunner",
+    "with_gravity",
+    "PreloadedMSDModel",
+    "static_deflection",
+    "with_preload",
+    "rigid_link",
+    "mass_on_contact",
 ]
 
 GROUND = "ground"
+
+#: Largest downward displacement of a body from its touchdown position [m]
+#: beyond which a simulated motion is reported as meaningless for a runner
+#: (a body of 1.8 m cannot sink a metre into its legs and the ground).
+MAX_BODY_DISPLACEMENT = 1.0
+
+#: Smallest leg length of the spring-mass model, as a fraction of its rest
+#: length L0, before its motion is reported as meaningless for a runner.
+MIN_LEG_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -79,6 +103,8 @@ class Parameter:
         Smallest allowed value (inclusive unless ``strict``).
     strict : bool
         Whether ``minimum`` itself is excluded (masses must be > 0).
+    maximum : float or None
+        Largest allowed value (exclusive: a leg angle must stay below pi/2).
     """
 
     name: str
@@ -87,6 +113,7 @@ class Parameter:
     description: str = ""
     minimum: float | None = None
     strict: bool = False
+    maximum: float | None = None
 
     def checked(self, value) -> float:
         """Return ``value`` as float or raise ``ValueError`` naming the parameter."""
@@ -107,6 +134,10 @@ class Parameter:
                 raise ValueError(
                     f"parameter {self.name!r} ({self.description}) must be {op} {self.minimum} "
                     f"[{self.unit}], got {v!r}")
+        if self.maximum is not None and v >= self.maximum:
+            raise ValueError(
+                f"parameter {self.name!r} ({self.description}) must be < {self.maximum:.6g} "
+                f"[{self.unit}], got {v!r}")
         return v
 
 
@@ -268,7 +299,10 @@ class _Declared:
         known = {p.name: p for p in self.parameters}
         unknown = sorted(set(values) - set(known))
         if unknown:
-            raise ValueError(f"model {self.name!r} has no parameter(s) {unknown}; "
+            close = {u: difflib.get_close_matches(u, list(known), n=1) for u in unknown}
+            hint = "; ".join(f"did you mean {c[0]!r} for {u!r}?" for u, c in close.items() if c)
+            raise ValueError(f"model {self.name!r} has no parameter(s) {unknown}"
+                             f"{' (' + hint + ')' if hint else ''}; "
                              f"its parameters are {sorted(known)}")
         new = tuple(dataclasses.replace(p, value=known[p.name].checked(values[p.name]))
                     if p.name in values else p for p in self.parameters)
@@ -335,7 +369,25 @@ class MSDModel(_Declared):
         if len(set(names)) != len(names):
             raise ValueError(f"model {self.name!r}: duplicate body names {names}")
         known = set(names) | {GROUND}
-        pnames = {p.name for p in self.parameters}
+        plist = [p.name for p in self.parameters]
+        dup = sorted({n for n in plist if plist.count(n) > 1})
+        if dup:
+            raise ValueError(f"model {self.name!r}: duplicate parameter name(s) {dup}")
+        pnames = set(plist)
+        # Coordinates, rates, accelerations, time and contact forces are SymPy
+        # symbols too: a parameter of the same name would merge with them.
+        n = len(self.bodies)
+        reserved = {f"{c}{i + 1}": what for i in range(n)
+                    for c, what in (("x", "a coordinate"), ("v", "a velocity"),
+                                    ("a", "an acceleration"))}
+        reserved["t"] = "time"
+        reserved.update({el.force: "a contact force" for el in self.elements
+                         if isinstance(el, Contact)})
+        clash = sorted(pn for pn in pnames if pn in reserved)
+        if clash:
+            raise ValueError(f"model {self.name!r}: parameter name(s) {clash} are taken by "
+                             f"{', '.join(reserved[c] for c in clash)} of the equations; "
+                             f"rename the parameter(s)")
         for el in self.elements:
             for end in (el.lower, el.upper):
                 if end not in known:
@@ -479,19 +531,50 @@ class MSDModel(_Declared):
             delta = self.compression(el, q)
             rate = self.compression(el, u)
             laws[F] = el.law.expression(delta, rate, symbols)
-        outputs = {}
-        ground = [el for el in self.contacts if el.lower == GROUND]
-        outputs["grf"] = sum((laws[sym(el.force)] for el in ground), sm.Integer(0))
+        outputs = {"grf": sm.Integer(0)}
         for el in self.elements:
             if isinstance(el, Contact):
-                outputs[el.force] = laws[sym(el.force)]
+                name, F = el.force, laws[sym(el.force)]
             elif isinstance(el, Spring):
-                outputs[f"spring_{el.k}"] = sym(el.k) * self.compression(el, q)
+                name, F = f"spring_{el.k}", sym(el.k) * self.compression(el, q)
             else:
-                outputs[f"damper_{el.c}"] = sym(el.c) * self.compression(el, u)
+                name, F = f"damper_{el.c}", sym(el.c) * self.compression(el, u)
+            outputs[name] = F
+            # The ground reaction is the sum of the forces of every element
+            # attached to the ground: an element compressed above the ground
+            # pushes the body up; one hung below it (upper end the ground)
+            # pulls it down.
+            if el.lower == GROUND:
+                outputs["grf"] += F
+            elif el.upper == GROUND:
+                outputs["grf"] -= F
         qdd = [e.subs(laws) for e in qdd]
         params = [sym(p.name) for p in self.parameters]
         return System(q=q, u=u, qdd=qdd, outputs=outputs, params=params)
+
+    def implausible(self, result) -> list[str]:
+        """Why a simulated motion is meaningless for a runner (empty if it is not).
+
+        A body that moves more than :data:`MAX_BODY_DISPLACEMENT` below its
+        touchdown position is reported: the equations allow it (a weak
+        contact lets the body sink), but no runner does.
+
+        Parameters
+        ----------
+        result : runimpact.SimulationResult
+
+        Returns
+        -------
+        list of str
+        """
+        out = []
+        for j, name in enumerate(self.body_names):
+            d = float(np.max(result.x[:, j]))
+            if d > MAX_BODY_DISPLACEMENT:
+                out.append(f"body {name!r} moved {d:.3g} m below its touchdown position (more "
+                           f"than {MAX_BODY_DISPLACEMENT:g} m): the model's elements do not hold "
+                           f"the body up; check its stiffnesses")
+        return out
 
     def initial_state(self, values: Mapping[str, float]) -> np.ndarray:
         """State at touchdown: zero displacements, touchdown velocities [m/s]."""
@@ -561,6 +644,31 @@ class SpringMassRunner(_Declared):
     def initial_state(self, values):
         return np.array([0.0, 0.0, values["vx0"], values["vy0"]])
 
+    def implausible(self, result) -> list[str]:
+        """Why a simulated stance is meaningless for a runner (empty if it is not).
+
+        Reported: the mass below the ground (``y > L0 cos(theta0)``), or the
+        leg shorter than :data:`MIN_LEG_FRACTION` of ``L0``.
+
+        Parameters
+        ----------
+        result : runimpact.SimulationResult
+
+        Returns
+        -------
+        list of str
+        """
+        vals = self.values()
+        out = []
+        height = vals["L0"] * math.cos(vals["theta0"]) - result.x[:, 1]
+        if np.min(height) < 0:
+            out.append(f"the mass fell {-np.min(height):.3g} m below the ground")
+        leg = result.forces.get("leg_length")
+        if leg is not None and np.min(leg) < MIN_LEG_FRACTION * vals["L0"]:
+            out.append(f"the leg was compressed to {np.min(leg) / vals['L0']:.0%} of its rest "
+                       f"length (below {MIN_LEG_FRACTION:.0%}): check k_leg")
+        return out
+
     @property
     def n(self):
         return 2
@@ -572,3 +680,368 @@ class SpringMassRunner(_Declared):
     @property
     def touchdown_velocity(self):
         return ("vx0", "vy0")
+
+
+# ---------------------------------------------------------------------------
+# model transforms: a new model from a declared one
+# ---------------------------------------------------------------------------
+#
+# Each transform returns a new, validated model and leaves its argument
+# unchanged; it appends a note saying what was done, so that a variant is
+# never mistaken for the published model.
+
+
+def _require_msd(m, what: str) -> None:
+    if not isinstance(m, MSDModel):
+        raise TypeError(f"m must be an MSDModel for {what}, got {type(m).__name__}")
+
+
+def with_gravity(m: MSDModel, gravity: bool = True, *, g: float = G) -> MSDModel:
+    """The model with the weights acting (or not), everything else unchanged.
+
+    Switches the weights ``W_i = m_i g`` of the equations on or off.  When
+    gravity is switched on and the model has no parameter ``g``, one is
+    added with the value ``g``; an existing ``g`` keeps its value.  The
+    title says which variant it is and a note is appended.
+
+    Parameters
+    ----------
+    m : MSDModel
+        The model.
+    gravity : bool, optional
+        Whether the weights act.
+    g : float, optional
+        Gravitational acceleration, g [m/s^2] (> 0), used only when a
+        parameter ``g`` is added.
+
+    Returns
+    -------
+    MSDModel
+        ``m`` itself when it already has the requested gravity.
+
+    Raises
+    ------
+    TypeError
+        If ``m`` is not an MSDModel.
+    ValueError
+        If ``g`` is not a positive number.
+    """
+    _require_msd(m, "with_gravity")
+    try:
+        g_val = float(g)
+    except (TypeError, ValueError):
+        raise ValueError(f"g must be a number [m/s^2], got {g!r}") from None
+    if not (math.isfinite(g_val) and g_val > 0.0):
+        raise ValueError(f"g must be a positive number [m/s^2], got {g!r}")
+    if bool(m.gravity) == bool(gravity):
+        return m
+    params = m.parameters
+    if gravity and "g" not in m.params:
+        params = params + (Parameter("g", g_val, "m/s^2", "gravitational acceleration", 0.0),)
+    what = "with gravity, W = [m_i g]" if gravity else "without gravity, W = 0"
+    return dataclasses.replace(
+        m, gravity=bool(gravity), parameters=params, title=f"{m.title} ({what})",
+        notes=m.notes + (f"Variant built by with_gravity(): {what}.",))
+
+
+@dataclass(frozen=True, repr=False)
+class PreloadedMSDModel(MSDModel):
+    """An MSD model whose internal springs are pre-compressed at touchdown.
+
+    At touchdown the displacements are ``preload`` times the static
+    deflection of the bodies above the lowest one when that body is held
+    at zero (:func:`static_deflection`): ``preload = 1`` is the body as it
+    stands on its foot, ``preload = 0`` the library's free-flight state
+    (springs unstretched).  Velocities are the touchdown velocities.
+    Displacements are still measured from the unstretched configuration,
+    so ``x_i(0) != 0``; subtract ``x(0)`` for displacements from touchdown.
+    Build one from any MSD model with :func:`with_preload`.
+
+    Attributes
+    ----------
+    preload : float
+        Fraction of the static deflection at touchdown [-], >= 0.
+    """
+
+    preload: float = 1.0
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not (isinstance(self.preload, (int, float)) and math.isfinite(self.preload)
+                and self.preload >= 0.0):
+            raise ValueError(f"preload must be a non-negative number, got {self.preload!r}")
+
+    def initial_state(self, values: Mapping[str, float]) -> np.ndarray:
+        """State at touchdown: ``preload`` x static deflection [m], touchdown velocities [m/s]."""
+        y0 = super().initial_state(values)
+        y0[: self.n] = self.preload * static_deflection(self, values)
+        return y0
+
+
+def static_deflection(m: MSDModel, values: Mapping[str, float] | None = None) -> np.ndarray:
+    """Static displacements [m] of a model's bodies with the lowest body held at 0.
+
+    Solves ``K x = W`` for bodies 2..n with ``x_1 = 0``, ``K`` assembled
+    from the springs joining bodies (ground contacts and contact elements
+    between bodies carry nothing yet) and ``W_i = m_i g``: the springs'
+    compression when the body stands on its foot.
+
+    Parameters
+    ----------
+    m : MSDModel
+        The model.
+    values : mapping, optional
+        Parameter values [SI] (default ``m.values()``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Downward displacements [m]; the first is 0 (all are 0 for a model
+        without gravity).
+
+    Raises
+    ------
+    ValueError
+        If the springs do not hold every body above the lowest one.
+    """
+    _require_msd(m, "static_deflection")
+    vals = m.values() if values is None else values
+    names = m.body_names
+    n = len(names)
+    K = np.zeros((n, n))
+    for el in m.elements:
+        if isinstance(el, Spring) and el.lower != GROUND:
+            i, j, k = names.index(el.lower), names.index(el.upper), vals[el.k]
+            K[i, i] += k
+            K[j, j] += k
+            K[i, j] -= k
+            K[j, i] -= k
+    g = vals["g"] if m.gravity else 0.0
+    W = np.array([vals[b.mass] * g for b in m.bodies])
+    x = np.zeros(n)
+    if n > 1:
+        try:
+            x[1:] = np.linalg.solve(K[1:, 1:], W[1:])
+        except np.linalg.LinAlgError:
+            raise ValueError(f"the springs of {m.name!r} do not hold every body above "
+                             f"{names[0]!r} (singular stiffness matrix)") from None
+    return x
+
+
+def with_preload(m: MSDModel, preload: float = 1.0) -> PreloadedMSDModel:
+    """The model with its springs pre-compressed at touchdown (:class:`PreloadedMSDModel`).
+
+    Parameters
+    ----------
+    m : MSDModel
+        The model (a :class:`PreloadedMSDModel` gets the new ``preload``).
+    preload : float, optional
+        Fraction of the static deflection (:func:`static_deflection`) at
+        touchdown [-], >= 0; 1 is standing on the foot, 0 free flight.
+
+    Returns
+    -------
+    PreloadedMSDModel
+
+    Raises
+    ------
+    TypeError
+        If ``m`` is not an MSDModel.
+    ValueError
+        If ``preload`` is not a non-negative number, or the springs cannot
+        hold the bodies (:func:`static_deflection`).
+    """
+    _require_msd(m, "with_preload")
+    try:
+        preload = float(preload)
+    except (TypeError, ValueError):
+        raise ValueError(f"preload must be a non-negative number, got {preload!r}") from None
+    fields = {f.name: getattr(m, f.name) for f in dataclasses.fields(MSDModel)}
+    out = PreloadedMSDModel(**fields, preload=preload)
+    if all(p.value is not None for p in out.parameters):
+        static_deflection(out)           # fail here, not at the first simulation
+    return out
+
+
+def _used_parameters(bodies, elements, touchdown_velocity, gravity) -> set:
+    used = {b.mass for b in bodies} | set(touchdown_velocity)
+    for el in elements:
+        if isinstance(el, Contact):
+            used |= set(el.law.parameters)
+        elif isinstance(el, Spring):
+            used.add(el.k)
+        else:
+            used.add(el.c)
+    if gravity:
+        used.add("g")
+    return used
+
+
+def rigid_link(m: MSDModel, lower: str, upper: str, *, body: str, velocity: str | None = None,
+               label: str | None = None, name: str | None = None,
+               title: str | None = None) -> MSDModel:
+    """The model with two bodies rigidly linked: merged into one body.
+
+    The springs and dampers joining ``lower`` and ``upper`` are removed
+    (the limit of an infinitely stiff link), the two bodies become one body
+    ``body`` of mass ``m_lower + m_upper`` at the place of ``lower`` in the
+    body list, and every other element attached to either body is attached
+    to ``body``.  Parameters used only by the removed elements and bodies
+    are dropped.  The merged body lands at the common touchdown velocity of
+    the two.
+
+    Parameters
+    ----------
+    m : MSDModel
+        The model.
+    lower, upper : str
+        Names of the two bodies.
+    body : str
+        Name of the merged body and of its mass parameter [kg].
+    velocity : str, optional
+        Name of its touchdown-velocity parameter [m/s] (default: that of
+        ``lower``).
+    label : str, optional
+        What the merged body represents (default: both labels).
+    name, title : str, optional
+        Name and title of the new model (default: derived from ``m``'s).
+
+    Returns
+    -------
+    MSDModel
+        One body fewer.
+
+    Raises
+    ------
+    TypeError
+        If ``m`` is not an MSDModel.
+    ValueError
+        If a body is unknown, the two are the same, a contact element joins
+        them, a mass or touchdown velocity has no value, the touchdown
+        velocities differ, or a new name clashes with one still in use.
+    """
+    _require_msd(m, "rigid_link")
+    names = m.body_names
+    for which, b in (("lower", lower), ("upper", upper)):
+        if b not in names:
+            raise ValueError(f"{which} must be a body of {m.name!r} ({names}), got {b!r}")
+    if lower == upper:
+        raise ValueError(f"upper must be another body than lower, got {upper!r} twice")
+    if body in names and body not in (lower, upper):
+        raise ValueError(f"body {body!r} already names another body of {m.name!r}")
+    i_lo, i_up = names.index(lower), names.index(upper)
+    b_lo, b_up = m.bodies[i_lo], m.bodies[i_up]
+    joined = {lower, upper}
+    kept, removed = [], []
+    for el in m.elements:
+        if {el.lower, el.upper} == joined:
+            if isinstance(el, Contact):
+                raise ValueError(f"lower and upper ({lower!r}, {upper!r}) are joined by the contact "
+                                 f"element {el.force!r}; a rigid link would remove it")
+            removed.append(el)
+            continue
+        kept.append(dataclasses.replace(
+            el, lower=body if el.lower in joined else el.lower,
+            upper=body if el.upper in joined else el.upper))
+    P = {p.name: p for p in m.parameters}
+    mass = P[b_lo.mass].checked(P[b_lo.mass].value) + P[b_up.mass].checked(P[b_up.mass].value)
+    v_lo, v_up = m.touchdown_velocity[i_lo], m.touchdown_velocity[i_up]
+    u_lo, u_up = P[v_lo].checked(P[v_lo].value), P[v_up].checked(P[v_up].value)
+    if u_lo != u_up:
+        raise ValueError(f"{v_up} must equal {v_lo} for a rigid link ({lower!r} and {upper!r} move "
+                         f"together): {v_lo} = {u_lo:g} m/s, {v_up} = {u_up:g} m/s")
+    velocity = v_lo if velocity is None else str(velocity)
+    desc = f"{b_lo.label or lower} + {b_up.label or upper}"
+    new_body = Body(body, body, label if label is not None else f"{desc} (rigidly linked)")
+    bodies = tuple(new_body if i == i_lo else b for i, b in enumerate(m.bodies) if i != i_up)
+    tdv = tuple(velocity if i == i_lo else v for i, v in enumerate(m.touchdown_velocity)
+                if i != i_up)
+    used = _used_parameters(bodies, kept, tdv, m.gravity)
+    for new in (body, velocity):
+        if new in P and new in used and new not in (b_lo.mass, b_up.mass, v_lo, v_up):
+            raise ValueError(f"{new!r} already names a parameter of {m.name!r} that is still used")
+    mass_p = Parameter(body, mass, "kg", f"{desc} (rigidly linked)", 0.0, strict=True)
+    vel_p = dataclasses.replace(P[v_lo], name=velocity, value=u_lo,
+                                description=f"touchdown velocity of {body}")
+    params = []
+    for p in m.parameters:
+        if p.name == b_lo.mass:
+            params.append(mass_p)
+        if p.name == v_lo:
+            params.append(vel_p)
+        if p.name in used and p.name not in (body, velocity):
+            params.append(p)
+    what = (f"{lower} and {upper} rigidly linked into {body} = {b_lo.mass} + {b_up.mass}"
+            + (f" (removed: {', '.join(getattr(e, 'k', None) or e.c for e in removed)})"
+               if removed else ""))
+    return dataclasses.replace(
+        m, name=name if name is not None else f"{m.name}-rigid-{lower}-{upper}",
+        title=title if title is not None else f"{m.title}, {lower} and {upper} rigidly linked",
+        parameters=tuple(params), bodies=bodies, elements=tuple(kept), touchdown_velocity=tdv,
+        source=f"{m.source}; {what}", notes=m.notes + (f"Variant built by rigid_link(): {what}.",))
+
+
+def mass_on_contact(law: ContactLaw, values: Mapping[str, float], *, mass: float, velocity: float,
+                    gravity: bool = False, g: float = G, name: str | None = None,
+                    title: str | None = None, label: str = "striking mass", citation: str = "",
+                    source: str = "", sketch: str = "", notes: tuple = ()) -> MSDModel:
+    """A single mass striking a contact law: the one-body impact-test model.
+
+    One body ``m1`` of mass ``m`` on one :class:`Contact` element ``F_g``
+    with the ground, landing at ``v0``; with ``gravity`` its weight acts
+    (a drop test), without (the default) it does not (a horizontal
+    pendulum).
+
+    Parameters
+    ----------
+    law : ContactLaw
+        The contact law.
+    values : mapping
+        The law's parameter values by model name (``law.parameters``), in the
+        units of ``law.units`` (SI).
+    mass : float
+        The mass, m [kg] (> 0); parameter ``m``.
+    velocity : float
+        Velocity at first contact, v0 [m/s] (> 0), toward the contact;
+        parameter ``v0``.
+    gravity : bool, optional
+        Whether the weight m g acts along the line of impact.
+    g : float, optional
+        Gravitational acceleration, g [m/s^2], with ``gravity``.
+    name, title, label, citation, source, sketch, notes : optional
+        The declaration of the model (:class:`MSDModel`).
+
+    Returns
+    -------
+    MSDModel
+
+    Raises
+    ------
+    ValueError
+        If ``mass`` or ``velocity`` is not positive, or ``values`` misses or
+        adds a parameter of the law, or a value is invalid for it.
+    """
+    if not isinstance(law, ContactLaw):
+        raise TypeError(f"law must be a ContactLaw, got {type(law).__name__}")
+    missing = [n for n in law.parameters if n not in values]
+    extra = [n for n in values if n not in law.parameters]
+    if missing or extra:
+        raise ValueError(f"values must give exactly the parameters {list(law.parameters)} of "
+                         f"{type(law).__name__}; missing {missing}, unknown {extra}")
+    params = [Parameter("m", mass, "kg", label, 0.0, strict=True),
+              Parameter("v0", velocity, "m/s", "velocity at first contact", 0.0, strict=True)]
+    for p in params:
+        p.checked(p.value)
+    params += [Parameter(law.param(r), float(values[law.param(r)]), law.units.get(r, ""),
+                         f"contact parameter {r}") for r in law.roles]
+    if gravity:
+        params.append(Parameter("g", g, "m/s^2", "gravitational acceleration", 0.0, strict=True))
+        params[-1].checked(g)
+    law.validate({p.name: p.value for p in params})
+    return MSDModel(
+        name=name if name is not None else f"mass-on-{type(law).__name__}",
+        title=title if title is not None else f"Mass on a {type(law).__name__}",
+        bodies=(Body("m1", "m", label),),
+        elements=(Contact("F_g", GROUND, "m1", law),),
+        parameters=tuple(params), touchdown_velocity=("v0",), gravity=bool(gravity),
+        citation=citation, source=source, sketch=sketch, notes=tuple(notes))

@@ -17,7 +17,8 @@ The computations of the book's chapter *Five-body models*:
   the assumed touchdown velocity, :func:`kb_force_deformation` evaluates each
   contact law on a prescribed compression, and :func:`kb_rigid_model` /
   :func:`kb_link_study` compare the near-rigid pylon link
-  ``k2 = 1e5 kN/m`` with a rigid one (``m1`` and ``m2`` merged).
+  ``k2 = 1e5 kN/m`` with a rigid one (``m1`` and ``m2`` merged by
+  :func:`runimpact.models.rigid_link`).
 * The compute function of the chapter's explorer (:class:`LyExplorer`).
 
 Definitions (the same for both models)
@@ -27,27 +28,23 @@ Body weight, BW [N]
     (:meth:`runimpact.SimulationResult.body_weight`; for ``ly`` it includes
     the 0.3 kg sole).
 Impact peak [N or BW] and its time [s]
-    :func:`impact_metrics`: the impact transient of
-    :func:`runimpact.metrics.impact_transient` -- the impact peak (a local
-    maximum of prominence >= 2 % of the curve's maximum, within 100 ms and
-    before the higher active force) or, failing that, a *shoulder* (the first
-    local minimum of dF/dt after its maximum where dF/dt has fallen to <= 25 %
-    of that maximum) or, failing both, an impact peak higher than the rest of
-    the record (:func:`runimpact.metrics.impact_peak` with
-    ``allow_above_active=True``: the first such maximum within 100 ms that is
-    followed by another one).  The search starts where the GRF first reaches
-    :data:`MIN_TRANSIENT_FORCE` (0.2 BW), so that the first instants of a
-    contact law whose damping term ``x^d`` has ``d < 1`` (dF/dt unbounded at
-    touchdown, Klute & Berge set 7) do not count as a "shoulder".  A curve
-    that rises without a peak or a shoulder has no impact peak (NaN).
-    Its time is a sample instant of the output grid (:data:`DT`).
+    :func:`runimpact.metrics.impact_metrics` with ``rule="simulated"``,
+    ``shoulders=True`` and ``min_force`` = :data:`MIN_TRANSIENT_FORCE`
+    (0.2 BW) times the body weight (:func:`curve_metrics`): the impact peak, else a
+    shoulder of the rise, else an impact peak above the rest of the record,
+    searched from where the GRF first reaches 0.2 BW, so that the first
+    instants of a contact law whose damping term ``x^d`` has ``d < 1``
+    (dF/dt unbounded at touchdown, Klute & Berge set 7) do not count as a
+    "shoulder".  A curve that rises without a peak or a shoulder has no
+    impact peak (``kind`` None, NaN values).  Its time is a sample instant of
+    the output grid (:data:`DT`).
 Loading rate, 20--80 % [N/s or BW/s]
-    :func:`runimpact.metrics.loading_rate_20_80`: the mean slope between
-    20 % and 80 % of the rise from touchdown to the impact peak (the
-    "vertical average loading rate").  Bounded and hardly grid-dependent:
-    the chapter's main loading rate.
+    ``loading_rate_20_80`` (:func:`runimpact.metrics.loading_rate_20_80`):
+    the mean slope between 20 % and 80 % of the rise from touchdown to the
+    impact peak (the "vertical average loading rate").  Bounded and hardly
+    grid-dependent: the chapter's main loading rate.
 Maximum loading rate [N/s or BW/s]
-    :func:`runimpact.metrics.loading_rate_max`: the largest instantaneous
+    ``loading_rate_max`` (:func:`runimpact.metrics.loading_rate_max`): the largest instantaneous
     dF/dt (``numpy.gradient`` on the output grid) up to the impact peak.
     For ``ly`` the GRF is ``k_s x5``, so dF/dt = ``k_s v5`` is largest at
     touchdown, ``k_s v0``; for a Klute--Berge set with ``d < 1`` or ``b < 1``
@@ -74,7 +71,6 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from dataclasses import dataclass
@@ -86,9 +82,10 @@ from .. import metrics
 from ..catalogue import KB_SETS, LY_SHOES, LY_SOILS
 from ..catalogue import model as _model
 from ..contact import KluteBergeContact
-from ..models import GROUND, Body, Contact, Damper, MSDModel, Parameter, Spring
+from ..metrics import ImpactMetrics
+from ..models import MSDModel, rigid_link
 from ..scorecard import Outcome, reproduces
-from ..simulate import SimulationResult, simulate, sweep
+from ..simulate import SimulationError, SimulationResult, simulate, sweep
 from ..checks import finite as _finite, positive as _positive
 
 __all__ = [
@@ -101,8 +98,7 @@ __all__ = [
     "FEET",
     "KB_KIND",
     "body_weight",
-    "ImpactMetrics",
-    "impact_metrics",
+    "curve_metrics",
     "ly_model",
     "ly_simulate",
     "ly_metrics",
@@ -158,53 +154,11 @@ def _check_choice(name, value, allowed):
 # ---------------------------------------------------------------------------
 
 
-class ImpactMetrics(NamedTuple):
-    """Impact metrics of one GRF curve (definitions in the module docstring).
+def curve_metrics(t, f, body_weight: float) -> ImpactMetrics:
+    """Impact metrics of a GRF curve by this chapter's rule (module docstring).
 
-    Attributes
-    ----------
-    kind : str or None
-        ``"peak"``, ``"shoulder"`` or ``None`` (no impact transient).
-    peak : float
-        Impact peak force, F [N] (NaN without a transient).
-    time : float
-        Time of the impact peak after touchdown, t [s] (NaN without).
-    loading_rate : float
-        20--80 % loading rate [N/s] (NaN without).
-    loading_rate_max : float
-        Maximum instantaneous loading rate up to the impact peak [N/s] (NaN without).
-    body_weight : float
-        Body weight of the model, BW [N].
-    index : int
-        Sample index of the impact peak (-1 without).
-    """
-
-    kind: str | None
-    peak: float
-    time: float
-    loading_rate: float
-    loading_rate_max: float
-    body_weight: float
-    index: int
-
-    @property
-    def peak_bw(self) -> float:
-        """Impact peak [BW]."""
-        return self.peak / self.body_weight
-
-    @property
-    def loading_rate_bw(self) -> float:
-        """20--80 % loading rate [BW/s]."""
-        return self.loading_rate / self.body_weight
-
-    @property
-    def loading_rate_max_bw(self) -> float:
-        """Maximum instantaneous loading rate [BW/s]."""
-        return self.loading_rate_max / self.body_weight
-
-
-def impact_metrics(t, f, body_weight: float, *, min_force: float = MIN_TRANSIENT_FORCE) -> ImpactMetrics:
-    """Impact peak (or shoulder), its time and the loading rates of a GRF curve.
+    :func:`runimpact.metrics.impact_metrics` with ``rule="simulated"``,
+    ``shoulders=True`` and ``min_force = MIN_TRANSIENT_FORCE * body_weight``.
 
     Parameters
     ----------
@@ -213,41 +167,16 @@ def impact_metrics(t, f, body_weight: float, *, min_force: float = MIN_TRANSIENT
     f : array_like, shape (n,)
         Vertical ground reaction force, F [N].
     body_weight : float
-        Body weight, BW [N] (for ``min_force`` and the BW properties).
-    min_force : float, optional
-        The transient is searched from where F first reaches ``min_force``
-        BW [-] (default :data:`MIN_TRANSIENT_FORCE`).
+        Body weight, BW [N].
 
     Returns
     -------
-    ImpactMetrics
-        NaN fields and ``kind=None`` when the curve has no impact transient.
+    runimpact.metrics.ImpactMetrics
+        ``kind=None`` and NaN values when the curve has no impact transient.
     """
-    t = np.asarray(t, dtype=float)
-    f = np.asarray(f, dtype=float)
     bw = _positive("body_weight", body_weight)
-    none = ImpactMetrics(None, math.nan, math.nan, math.nan, math.nan, bw, -1)
-    above = np.flatnonzero(f >= min_force * bw)
-    if above.size == 0 or above[0] >= t.size - 3:
-        return none
-    i0 = int(above[0])
-    max_time = metrics.IMPACT_MAX_TIME - (t[i0] - t[0])
-    if max_time <= 0:
-        return none
-    tr = metrics.impact_transient(t[i0:], f[i0:], max_time=max_time)
-    if tr is None:
-        # an impact peak higher than the rest of the record (hard landings)
-        tr = metrics.impact_peak(t[i0:], f[i0:], max_time=max_time, allow_above_active=True)
-        if tr is None:
-            return none
-        tr = metrics.Transient(tr.time, tr.value, tr.index, "peak")
-    i = tr.index + i0
-    if i == 0:
-        return none
-    peak = metrics.Peak(float(t[i]), float(f[i]), i)
-    lr = metrics.loading_rate_20_80(t, f, peak=peak)
-    lr_max = metrics.loading_rate_max(t, f, until=peak.time)
-    return ImpactMetrics(tr.kind, peak.value, peak.time, lr, lr_max, bw, i)
+    return metrics.impact_metrics(t, f, bw, rule="simulated", shoulders=True,
+                                  min_force=MIN_TRANSIENT_FORCE * bw)
 
 
 # ---------------------------------------------------------------------------
@@ -307,8 +236,8 @@ def ly_simulate(shoe: int = 1, soil: int = 1, v0: float = V0, *, t_end: float = 
 
 
 def ly_metrics(result: SimulationResult) -> ImpactMetrics:
-    """:func:`impact_metrics` of a simulated Ly et al. (or any) run."""
-    return impact_metrics(result.t, result.grf, result.body_weight())
+    """:func:`curve_metrics` of a simulated Ly et al. (or any) run."""
+    return curve_metrics(result.t, result.grf, result.body_weight())
 
 
 def _ly_values(shoe, soil):
@@ -336,8 +265,9 @@ class LyGrid:
         Body weight of the model, BW [N].
     kind : ndarray of object
         ``"peak"``, ``"shoulder"`` or None per cell.
-    peak, time, loading_rate, loading_rate_max : ndarray
-        Impact peak [N], its time [s], 20--80 % and maximum loading rates [N/s].
+    peak, time, loading_rate_20_80, loading_rate_max : ndarray
+        Impact peak [N], its time [s], 20--80 % and maximum loading rates [N/s]
+        (the fields of :class:`runimpact.metrics.ImpactMetrics`).
     sole_compression, soil_compression : ndarray
         Largest compression of the sole, max(x1 - x5), and of the soil,
         max(x5) [m].
@@ -360,7 +290,7 @@ class LyGrid:
     kind: np.ndarray
     peak: np.ndarray
     time: np.ndarray
-    loading_rate: np.ndarray
+    loading_rate_20_80: np.ndarray
     loading_rate_max: np.ndarray
     sole_compression: np.ndarray
     soil_compression: np.ndarray
@@ -374,9 +304,9 @@ class LyGrid:
         return self.peak / self.body_weight
 
     @property
-    def loading_rate_bw(self):
+    def loading_rate_20_80_bw(self):
         """20--80 % loading rate [BW/s]."""
-        return self.loading_rate / self.body_weight
+        return self.loading_rate_20_80 / self.body_weight
 
     @property
     def loading_rate_max_bw(self):
@@ -434,10 +364,10 @@ def ly_grid(shoes=SHOES, soils=SOILS, v0: float = V0, *, t_end: float = T_END,
     for r, (sh, so) in enumerate(cells):
         i, j = shoes.index(sh), soils.index(so)
         t, f = sw.curve(r)
-        m = impact_metrics(t, f, bw)
+        m = curve_metrics(t, f, bw)
         kind[i, j] = m.kind
         out["peak"][i, j], out["time"][i, j] = m.peak, m.time
-        out["lr"][i, j], out["lrm"][i, j] = m.loading_rate, m.loading_rate_max
+        out["lr"][i, j], out["lrm"][i, j] = m.loading_rate_20_80, m.loading_rate_max
         x = sw.states[r, : t.size, :5]
         out["sole"][i, j] = np.max(x[:, 0] - x[:, 4])
         out["soil"][i, j] = np.max(x[:, 4])
@@ -447,7 +377,7 @@ def ly_grid(shoes=SHOES, soils=SOILS, v0: float = V0, *, t_end: float = T_END,
     return LyGrid(shoes=shoes, soils=soils, v0=float(v0),
                   k_s=np.array([_ly_values(shoes[0], s)["k_s"] for s in soils]),
                   k6=first["k6"], b6=first["b6"], c6=first["c6"], body_weight=bw, kind=kind,
-                  peak=out["peak"], time=out["time"], loading_rate=out["lr"],
+                  peak=out["peak"], time=out["time"], loading_rate_20_80=out["lr"],
                   loading_rate_max=out["lrm"], sole_compression=out["sole"],
                   soil_compression=out["soil"], t=sw.t, grf=grf, nfev=nfev)
 
@@ -537,6 +467,9 @@ class UnitReading(NamedTuple):
         Largest sole (x1 - x5) and soil (x5) compressions [m].
     nfev : int
         Right-hand-side evaluations (stiffness shows here).
+    dt : float
+        Output interval of the run [s]: the requested one, or finer where
+        that would not resolve the GRF (:func:`ly_unit_readings`).
     """
 
     label: str
@@ -546,6 +479,7 @@ class UnitReading(NamedTuple):
     sole_compression: float
     soil_compression: float
     nfev: int
+    dt: float
 
 
 #: The readings compared by :func:`ly_unit_readings`: label -> factor on each parameter's
@@ -571,7 +505,11 @@ def ly_unit_readings(shoe: int = 3, soil: int = 4, v0: float = V0, *, t_end: flo
     v0 : float
         Touchdown velocity [m/s].
     t_end, dt : float
-        Simulated time and output interval [s].
+        Simulated time and output interval [s].  A reading whose GRF the
+        output interval does not resolve (a stiff soil: a contact spike of
+        a few tens of microseconds; :func:`runimpact.simulate` refuses it) is
+        run again with ``dt / 10``, at most :data:`_REFINEMENTS` times; the
+        interval used is in :attr:`UnitReading.dt`.
     readings : mapping, optional
         Label -> {parameter: factor on the catalogue value} (default
         :data:`UNIT_READINGS`).
@@ -579,17 +517,36 @@ def ly_unit_readings(shoe: int = 3, soil: int = 4, v0: float = V0, *, t_end: flo
     Returns
     -------
     list of UnitReading
+
+    Raises
+    ------
+    runimpact.SimulationError
+        If a run fails, or its GRF is not resolved even at the finest interval.
     """
     readings = UNIT_READINGS if readings is None else readings
     base = ly_model(shoe, soil, v0).values()
     out = []
     for label, factors in readings.items():
         ov = {k: base[k] * f for k, f in factors.items()}
-        r = ly_simulate(shoe, soil, v0, t_end=t_end, dt=dt, **ov)
+        h = _positive("dt", dt)
+        for attempt in range(_REFINEMENTS + 1):
+            try:
+                r = ly_simulate(shoe, soil, v0, t_end=t_end, dt=h, **ov)
+                break
+            except SimulationError as err:
+                if err.status != _UNRESOLVED or attempt == _REFINEMENTS:
+                    raise
+                h /= 10.0
         x1, x5 = r.displacement("m1"), r.displacement("m5")
         out.append(UnitReading(label, ov, ly_metrics(r), float(r.grf.max()),
-                               float(np.max(x1 - x5)), float(np.max(x5)), r.nfev))
+                               float(np.max(x1 - x5)), float(np.max(x5)), r.nfev, h))
     return out
+
+
+#: Refinements of the output interval (by 10 each) :func:`ly_unit_readings` may make.
+_REFINEMENTS = 2
+#: :class:`runimpact.SimulationError` status of an output grid that does not resolve the GRF.
+_UNRESOLVED = -5
 
 
 # ---------------------------------------------------------------------------
@@ -620,9 +577,10 @@ def kb_model(foot: int = 1, v0: float = V0, **overrides) -> MSDModel:
 def kb_rigid_model(foot: int = 1, v0: float = V0, **overrides) -> MSDModel:
     """Klute & Berge with a rigid pylon: ``m1`` and ``m2`` merged into one body ``m12``.
 
-    The link ``k2, c2`` (1e5 kN/m, 10 kN s/m as printed) is replaced by a
-    rigid connection; the contact law acts on ``m12 = m1 + m2`` and
-    ``k3, c3`` join ``m12`` and ``m3``.  Everything else is the catalogue's.
+    :func:`runimpact.models.rigid_link` of :func:`kb_model`: the link
+    ``k2, c2`` (1e5 kN/m, 10 kN s/m as printed) becomes a rigid connection;
+    the contact law acts on ``m12 = m1 + m2`` and ``k3, c3`` join ``m12``
+    and ``m3``.  Everything else is the catalogue's.
 
     Parameters
     ----------
@@ -637,30 +595,17 @@ def kb_rigid_model(foot: int = 1, v0: float = V0, **overrides) -> MSDModel:
     Returns
     -------
     runimpact.models.MSDModel
-        Four bodies ``m12, m3, m4, m5``.
+        Four bodies ``m12, m3, m4, m5``; touchdown velocity ``v12_0``.
+
+    Raises
+    ------
+    ValueError
+        If ``v1_0`` and ``v2_0`` differ (the linked bodies move together).
     """
-    kb = kb_model(foot, v0, **overrides)
-    vals = kb.values()
-    if vals["v1_0"] != vals["v2_0"]:
-        raise ValueError("a rigid link needs v1_0 == v2_0 (m1 and m2 move together)")
-    P = {p.name: p for p in kb.parameters}
-    m12 = Parameter("m12", vals["m1"] + vals["m2"], "kg",
-                    "prosthetic foot + lower wobbling mass (rigid pylon)", 0.0, strict=True)
-    v12 = dataclasses.replace(P["v1_0"], name="v12_0", description="touchdown velocity of m12")
-    drop = {"m1", "m2", "k2", "c2", "v1_0", "v2_0"}
-    params = (m12,) + tuple(p for p in kb.parameters if p.name not in drop) + (v12,)
-    bodies = (Body("m12", "m12", "prosthetic foot + lower wobbling (rigid pylon)"),) + kb.bodies[2:]
-    law = next(e.law for e in kb.elements if isinstance(e, Contact))
-    elements = (Contact("F_g", GROUND, "m12", law),
-                Spring("k3", "m12", "m3"), Damper("c3", "m12", "m3"),
-                Spring("k4", "m3", "m4"), Damper("c4", "m3", "m4"),
-                Spring("k5", "m4", "m5"), Damper("c5", "m4", "m5"))
-    return MSDModel(
-        name="klute-berge-rigid", title=f"Klute & Berge with a rigid pylon, contact set {foot}",
-        parameters=params, bodies=bodies, elements=elements,
-        touchdown_velocity=("v12_0", "v3_0", "v4_0", "v5_0"),
-        citation=kb.citation, source=kb.source + "; m1 and m2 merged (rigid k2)",
-        sketch=kb.sketch, notes=kb.notes + ("Variant: rigid pylon, m12 = m1 + m2.",))
+    return rigid_link(kb_model(foot, v0, **overrides), "m1", "m2", body="m12", velocity="v12_0",
+                      label="prosthetic foot + lower wobbling mass (rigid pylon)",
+                      name="klute-berge-rigid",
+                      title=f"Klute & Berge with a rigid pylon, contact set {foot}")
 
 
 def kb_simulate(foot: int = 1, v0: float = V0, *, rigid: bool = False, t_end: float = T_END,
@@ -689,8 +634,8 @@ def kb_simulate(foot: int = 1, v0: float = V0, *, rigid: bool = False, t_end: fl
 
 
 def kb_metrics(result: SimulationResult) -> ImpactMetrics:
-    """:func:`impact_metrics` of a simulated Klute & Berge run."""
-    return impact_metrics(result.t, result.grf, result.body_weight())
+    """:func:`curve_metrics` of a simulated Klute & Berge run."""
+    return curve_metrics(result.t, result.grf, result.body_weight())
 
 
 @dataclass
@@ -753,7 +698,7 @@ def _kb_sweep(feet, v0s, t_end, dt, t_probe):
     ms, xmax, fp = [], [], []
     for r in range(len(feet)):
         t, f = sw.curve(r)
-        ms.append(impact_metrics(t, f, bw))
+        ms.append(curve_metrics(t, f, bw))
         xmax.append(float(np.max(sw.states[r, : t.size, 0])))
         fp.append(float(np.interp(t_probe, t, f)))
     return KBTable(feet=tuple(feet), v0=v0s, body_weight=bw, metrics=ms, max_compression=np.array(xmax),
@@ -976,14 +921,14 @@ class LyExplorer:
         i = self._index[key]
         t, f = self.sweep.curve(i)
         bw = self.body_weight
-        m = impact_metrics(t, f, bw)
+        m = curve_metrics(t, f, bw)
         x = self.sweep.states[i, : t.size, :5]
         shown = t <= self.t_show + 1e-12
         return {
             "x": 1e3 * t[shown],
             "curves": {"vertical GRF": f[shown] / bw},
             "metrics": dict(zip(self.METRICS, (
-                m.peak_bw, 1e3 * m.time, m.loading_rate_bw, m.loading_rate_max_bw,
+                m.peak_bw, 1e3 * m.time, m.loading_rate_20_80_bw, m.loading_rate_max_bw,
                 1e3 * float(np.max(x[:, 0] - x[:, 4])), 1e3 * float(np.max(x[:, 4]))))),
         }
 
@@ -1016,9 +961,9 @@ def _passive_shoe_dependent():
     between the footwear variants of each passive model with a shoe law --
     Liu & Nigg hard vs soft shoe, and Ly et al. shoes 1-4 at every soil.
     """
-    from . import liu_nigg
-
-    ln = [liu_nigg.impact_peak(liu_nigg.simulate_ln(c)).value for c in ("hard", "soft")]
+    # Liu & Nigg as published (catalogue, 0.6 m/s); Fzi by the Liu-Nigg chapter's rule.
+    ln_runs = [simulate(_model("liu-nigg", shoe=c, v0=V0), T_END, dt=DT) for c in ("hard", "soft")]
+    ln = [metrics.impact_peak(r.t, r.grf, rule="simulated").value for r in ln_runs]
     grid = ly_grid()
     ln_effect = footwear_effect(ln)
     ly_effects = [footwear_effect(grid.peak[:, j]) for j in range(len(grid.soils))]

@@ -17,13 +17,13 @@ Simulated as published the model does **not** give the published numbers
 holds the computations of the book's Liu--Nigg chapter:
 
 * the published conditions and their metrics (:func:`simulate_ln`,
-  :func:`impact_metrics`, :func:`sweep_ln`);
+  :func:`ln_metrics`, :func:`sweep_ln`);
 * the coupling sweeps of Figs 4--6 (:func:`coupling_sweeps`);
 * an integrator independent of the library's -- SciPy's ``solve_ivp`` on
   equations typed by hand (:func:`ln_rhs`, :func:`simulate_independent`,
   :func:`integrator_check`);
 * the sensitivity of the impact peak to the touchdown velocity, the initial
-  state of the springs (:class:`PreloadedMSDModel`), the mass order of the
+  state of the springs (:func:`runimpact.models.with_preload`), the mass order of the
   1999 prose (:data:`MASSES_1999`) and the loading-rate definition
   (:func:`velocity_sensitivity`, :func:`variant_table`,
   :func:`loading_rate_definitions`);
@@ -37,15 +37,13 @@ holds the computations of the book's Liu--Nigg chapter:
 Definitions
 -----------
 Impact peak, ``Fzi`` [N]
-    :func:`find_impact_peak`: the first local maximum of the GRF within
-    100 ms of touchdown whose prominence is at least 2 % of the curve's
-    maximum and which is lower than a later force of the record
-    (:func:`runimpact.metrics.impact_peak`, default rule) or, failing that,
-    followed by another such maximum (``allow_above_active=True``, for
-    impact peaks above the rest of the record).  Its time is a sample
-    instant of the output grid.
-Maximal loading rate, ``Gzi`` [N/ms]
-    The maximum instantaneous rate dF/dt before the impact peak,
+    :func:`runimpact.metrics.impact_peak` with ``rule="simulated"`` (the
+    library's impact peak of model curves; :func:`fzi_peak`).  Its time is
+    a sample instant of the output grid.
+Maximal loading rate, ``Gzi`` [N/s]
+    Nigg & Liu print N/ms; every rate of this module is returned in N/s
+    (the chapter displays N/ms).  The maximum instantaneous rate dF/dt
+    before the impact peak,
     :func:`runimpact.metrics.loading_rate_max` (``numpy.gradient`` of the
     GRF on the output grid, one-sided at touchdown).  With the damping
     exponent ``d < 1`` of the LN shoe law, ``F = A_c (a x^b + c x^d v^e)``,
@@ -53,14 +51,20 @@ Maximal loading rate, ``Gzi`` [N/ms]
     ``dF/dt ~ t^(d-1)``), so this maximum is the rate over the first output
     interval and depends on the grid (:data:`DT` = 0.1 ms here).  Nigg &
     Liu (1999) do not define theirs.  Bounded alternatives: the 20--80 %
-    slope of the rise (:func:`loading_rate_20_80`) and the mean rate from
-    touchdown to the peak, ``Fzi / t_zi``.
+    slope of the rise (:func:`runimpact.metrics.loading_rate_20_80`) and the
+    mean rate from touchdown to the peak, ``Fzi / t_zi``
+    (:class:`runimpact.metrics.ImpactMetrics`).
 Maximal deceleration of the lower rigid mass, ``a_z`` [m/s^2]
     ``max(-a1)`` over the simulated record, ``a1`` the acceleration of m1
     (downward positive), so a positive number for a body being stopped.
 Maximal vertical displacement of the upper rigid mass, ``d_z`` [m]
     ``max(x3 - x3(0))`` over the simulated 250 ms (Nigg & Liu simulated
     250 ms).  The value within the first 100 ms (``dz_100``) is reported too.
+
+Published values
+    Read from the targets file through :func:`runimpact.scorecard.published`
+    (:func:`published_fzi`, :func:`published_gzi`, :func:`published_ranges`),
+    never typed here.
 
 Conventions are the library's: SI units, displacements downward from
 touchdown, GRF upward.
@@ -80,7 +84,6 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from dataclasses import dataclass
@@ -90,10 +93,10 @@ import numpy as np
 from scipy import integrate as _integrate
 from scipy import optimize
 
-from .. import metrics
+from .. import metrics, scorecard
 from ..catalogue import LN_SHOES, model
 from ..constants import G
-from ..models import GROUND, MSDModel, Spring
+from ..models import with_preload
 from ..scorecard import DEFAULT_RTOL, Outcome, reproduces
 from ..simulate import SimulationResult, compiled, simulate, sweep
 from ..checks import positive as _positive
@@ -104,26 +107,22 @@ __all__ = [
     "DT",
     "CONDITIONS",
     "MASSES_1999",
-    "PUBLISHED_FZI",
-    "PUBLISHED_GZI",
-    "LN00_PEAK",
-    "PUBLISHED_RANGES",
+    "published_fzi",
+    "published_gzi",
+    "published_ln00_peak",
+    "LN00_PEAK_TIME",
+    "published_ranges",
     "DZ_DISCUSSION",
     "COUPLING_GRID",
     "K4_GRID",
     "PLAUSIBLE",
     "SEARCHES",
     "VARIANTS",
-    "PreloadedMSDModel",
-    "static_deflection",
     "ln_model",
     "simulate_ln",
-    "find_impact_peak",
-    "impact_peak",
-    "max_loading_rate",
-    "loading_rate_20_80",
-    "ImpactMetrics",
-    "impact_metrics",
+    "fzi_peak",
+    "LNMetrics",
+    "ln_metrics",
     "result_metrics",
     "LNSweep",
     "condition_arrays",
@@ -177,19 +176,69 @@ CONDITIONS: dict[str, tuple[str, dict[str, float]]] = {
 #: swaps the two middle masses.
 MASSES_1999: dict[str, float] = {"m1": 6.1, "m2": 12.6, "m3": 6.0, "m4": 50.3}
 
-#: Published impact peaks Fzi [N]: Nigg & Liu (1999) Results and Fig 2b caption.
-PUBLISHED_FZI: dict[str, float] = {"hard": 1339.0, "soft": 1187.0, "hard1": 1194.0, "hard2": 1194.0}
-#: Published maximal loading rates Gzi [N/ms] (Nigg & Liu 1999 Results; hard1
-#: and hard2 "almost identical (90.7 N/ms)").
-PUBLISHED_GZI: dict[str, float] = {"hard": 90.7, "soft": 54.4, "hard1": 90.7, "hard2": 90.7}
-#: Liu & Nigg (2000): hard-shoe impact peak [N] and its time [s] (about 23 ms).
-LN00_PEAK: tuple[float, float] = (1353.0, 0.023)
-#: Ranges over the coupling variations (Nigg & Liu 1999 Figs 4--6):
-#: Fzi [BW], a_z [g], d_z [mm] (as printed).
-PUBLISHED_RANGES: dict[str, tuple[float, float]] = {"fzi": (1.6, 2.3), "az": (2.8, 4.1),
-                                                    "dz": (7.2, 19.7)}
-#: The "simulated vertical displacement" of the Discussion [m] (14.2 cm).
+#: Time of Liu & Nigg's (2000) hard-shoe impact peak [s] ("about 23 ms", the
+#: note of target ``ln00.hard.impact_peak``; not a scored number).
+LN00_PEAK_TIME = 0.023
+#: The "simulated vertical displacement" of the Discussion [m] (14.2 cm; the
+#: note of target ``nl99.sweep.dz_range``, not a scored number).
 DZ_DISCUSSION = 0.142
+
+
+def published_fzi() -> dict[str, float]:
+    """Published impact peaks Fzi [N] by condition (targets ``nl99.<condition>.impact_peak``).
+
+    Nigg & Liu (1999) Results and Fig 2b caption, read from the targets file
+    (:func:`runimpact.scorecard.published`).
+
+    Returns
+    -------
+    dict
+        Condition of :data:`CONDITIONS` -> Fzi [N].
+    """
+    return {c: float(scorecard.published(f"nl99.{c}.impact_peak")) for c in CONDITIONS}
+
+
+def published_gzi() -> dict[str, float]:
+    """Published maximal loading rates Gzi [N/s] by condition, from the targets file.
+
+    Targets ``nl99.hard.loading_rate``, ``nl99.soft.loading_rate`` and, for
+    hard1 and hard2 ("almost identical"), ``nl99.hard12.loading_rate``;
+    printed in N/ms, returned in N/s.
+
+    Returns
+    -------
+    dict
+        Condition -> Gzi [N/s].
+    """
+    ids = {"hard": "nl99.hard.loading_rate", "soft": "nl99.soft.loading_rate",
+           "hard1": "nl99.hard12.loading_rate", "hard2": "nl99.hard12.loading_rate"}
+    return {c: float(scorecard.published(i, si=True)) for c, i in ids.items()}
+
+
+def published_ln00_peak() -> float:
+    """Liu & Nigg's (2000) hard-shoe impact peak [N] (target ``ln00.hard.impact_peak``).
+
+    Its time, about 23 ms, is :data:`LN00_PEAK_TIME`.
+    """
+    return float(scorecard.published("ln00.hard.impact_peak"))
+
+
+def published_ranges() -> dict[str, tuple[float, float]]:
+    """Published ranges over the coupling variations (Nigg & Liu 1999 Figs 4--6).
+
+    Targets ``nl99.sweep.fzi_range``, ``az_range``, ``dz_range``, in the
+    units printed: Fzi [BW], a_z [g], d_z [mm] (the keys ``"fzi"``,
+    ``"az"``, ``"dz"``; compare with :class:`CouplingSweep`'s ``fzi_bw``,
+    ``az_g``, ``dz_mm``).
+
+    Returns
+    -------
+    dict
+        Key -> (low, high).
+    """
+    return {k: tuple(float(v) for v in scorecard.published(f"nl99.sweep.{k}_range"))
+            for k in ("fzi", "az", "dz")}
+
 
 #: The coupling variations of Figs 4--6 [SI]: pair -> (stiffness values [N/m],
 #: damping values [N s/m]).  The paper does not list its grid; this one
@@ -261,84 +310,6 @@ _VEL = ("v1_0", "v2_0", "v3_0", "v4_0")
 # ---------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, repr=False)
-class PreloadedMSDModel(MSDModel):
-    """An MSD model whose internal springs are pre-compressed at touchdown.
-
-    At touchdown the displacements are ``preload`` times the static
-    deflection of the bodies above the lowest one when that body is held
-    at zero (:func:`static_deflection`): ``preload = 1`` is the body as it
-    stands on its foot, ``preload = 0`` the library's free-flight state
-    (springs unstretched).  Velocities are the touchdown velocities.
-    Displacements are still measured from the unstretched configuration,
-    so ``x_i(0) != 0``; subtract ``x(0)`` for displacements from touchdown.
-
-    Attributes
-    ----------
-    preload : float
-        Fraction of the static deflection at touchdown [-], >= 0.
-    """
-
-    preload: float = 1.0
-
-    def __post_init__(self):
-        super().__post_init__()
-        if not (math.isfinite(self.preload) and self.preload >= 0.0):
-            raise ValueError(f"preload must be a non-negative number, got {self.preload!r}")
-
-    def initial_state(self, values: Mapping[str, float]) -> np.ndarray:
-        """State at touchdown: ``preload`` x static deflection [m], touchdown velocities [m/s]."""
-        y0 = super().initial_state(values)
-        y0[: self.n] = self.preload * static_deflection(self, values)
-        return y0
-
-
-def static_deflection(m: MSDModel, values: Mapping[str, float] | None = None) -> np.ndarray:
-    """Static displacements [m] of a model's bodies with the lowest body held at 0.
-
-    Solves ``K x = W`` for bodies 2..n with ``x_1 = 0``, ``K`` assembled
-    from the springs joining bodies (the ground contact carries nothing yet)
-    and ``W_i = m_i g``: the springs' compression when the body stands on its
-    foot.
-
-    Parameters
-    ----------
-    m : MSDModel
-    values : mapping, optional
-        Parameter values [SI] (default ``m.values()``).
-
-    Returns
-    -------
-    numpy.ndarray, shape (n,)
-        Downward displacements [m]; the first is 0.
-
-    Raises
-    ------
-    ValueError
-        If the springs do not hold every body above the lowest one.
-    """
-    vals = m.values() if values is None else values
-    names = m.body_names
-    n = len(names)
-    K = np.zeros((n, n))
-    for el in m.elements:
-        if isinstance(el, Spring) and el.lower != GROUND:
-            i, j, k = names.index(el.lower), names.index(el.upper), vals[el.k]
-            K[i, i] += k
-            K[j, j] += k
-            K[i, j] -= k
-            K[j, i] -= k
-    g = vals.get("g", G) if m.gravity else 0.0
-    W = np.array([vals[b.mass] * g for b in m.bodies])
-    x = np.zeros(n)
-    try:
-        x[1:] = np.linalg.solve(K[1:, 1:], W[1:])
-    except np.linalg.LinAlgError:
-        raise ValueError(f"the springs of {m.name!r} do not hold every body above "
-                         f"{names[0]!r} (singular stiffness matrix)") from None
-    return x
-
-
 def ln_model(condition: str = "hard", v0: float = V0, *, masses: str = "2000",
              preload: float = 0.0, **overrides):
     """The LN model in one of Nigg & Liu's conditions.
@@ -354,8 +325,8 @@ def ln_model(condition: str = "hard", v0: float = V0, *, masses: str = "2000",
         the default) or ``"1999"`` (:data:`MASSES_1999`, the 1999 prose).
     preload : float, optional
         Fraction of the static spring deflection at touchdown [-]
-        (:class:`PreloadedMSDModel`); 0, the default, is the published free
-        flight with springs unstretched.
+        (:func:`runimpact.models.with_preload`); 0, the default, is the
+        published free flight with springs unstretched.
     **overrides
         Further parameter values in SI units (e.g. ``k4=5e3`` [N/m]); they
         take precedence over the condition and ``masses``.
@@ -363,7 +334,7 @@ def ln_model(condition: str = "hard", v0: float = V0, *, masses: str = "2000",
     Returns
     -------
     runimpact.models.MSDModel
-        A :class:`PreloadedMSDModel` when ``preload != 0``.
+        A :class:`runimpact.models.PreloadedMSDModel` when ``preload != 0``.
 
     Raises
     ------
@@ -377,10 +348,8 @@ def ln_model(condition: str = "hard", v0: float = V0, *, masses: str = "2000",
     shoe, params = CONDITIONS[condition]
     extra = dict(MASSES_1999) if masses == "1999" else {}
     m = model("liu-nigg", shoe=shoe, v0=v0, **{**params, **extra, **overrides})
-    preload = float(preload)
-    if preload != 0.0:
-        m = PreloadedMSDModel(**{f.name: getattr(m, f.name) for f in dataclasses.fields(m)},
-                              preload=preload)
+    if preload != 0:
+        m = with_preload(m, preload)
     return m
 
 
@@ -415,27 +384,11 @@ def simulate_ln(condition: str = "hard", *, t_end: float = T_END, dt: float = DT
 # ---------------------------------------------------------------------------
 
 
-def find_impact_peak(t, f) -> metrics.Peak | None:
-    """Impact peak of a GRF curve, or None (definition in the module docstring).
+def fzi_peak(result: SimulationResult) -> metrics.Peak:
+    """Impact peak ``Fzi`` of a simulated run, which must have one.
 
-    Parameters
-    ----------
-    t : array_like, shape (n,)
-        Time, t [s], strictly increasing; ``t[0]`` is touchdown.
-    f : array_like, shape (n,)
-        Vertical ground reaction force, F [N].
-
-    Returns
-    -------
-    runimpact.metrics.Peak or None
-        ``(time [s], value [N], index)``.
-    """
-    p = metrics.impact_peak(t, f)
-    return p if p is not None else metrics.impact_peak(t, f, allow_above_active=True)
-
-
-def impact_peak(result: SimulationResult) -> metrics.Peak:
-    """Impact peak ``Fzi`` of a simulated GRF (:func:`find_impact_peak`).
+    :func:`runimpact.metrics.impact_peak` with ``rule="simulated"`` on the
+    run's GRF.
 
     Parameters
     ----------
@@ -451,72 +404,26 @@ def impact_peak(result: SimulationResult) -> metrics.Peak:
     ValueError
         If the curve has no impact peak.
     """
-    p = find_impact_peak(result.t, result.grf)
+    p = metrics.impact_peak(result.t, result.grf, rule="simulated")
     if p is None:
         raise ValueError(f"the GRF of {result.model.title!r} has no impact peak")
     return p
 
 
-def max_loading_rate(result: SimulationResult, until: float | None = None) -> float:
-    """Maximal instantaneous loading rate ``Gzi`` before the impact peak [N/ms].
-
-    ``max dF/dt`` on the output grid of ``result`` up to the impact peak
-    (:func:`runimpact.metrics.loading_rate_max`); grid-dependent for the LN
-    shoe law (see the module docstring).
-
-    Parameters
-    ----------
-    result : runimpact.SimulationResult
-    until : float or None, optional
-        End of the search window, t [s]; default the time of
-        :func:`impact_peak` (give it for a record that ends at the peak).
-
-    Returns
-    -------
-    float
-        Loading rate [N/ms].
-    """
-    if until is None:
-        until = impact_peak(result).time
-    return metrics.loading_rate_max(result.t, result.grf, until=until) / 1e3
-
-
-def loading_rate_20_80(result: SimulationResult) -> float:
-    """Mean slope from 20 % to 80 % of the rise to the impact peak [N/ms].
-
-    :func:`runimpact.metrics.loading_rate_20_80` with the impact peak of
-    :func:`impact_peak`; unlike :func:`max_loading_rate` it is bounded and
-    hardly depends on the output grid.
-
-    Parameters
-    ----------
-    result : runimpact.SimulationResult
-
-    Returns
-    -------
-    float
-        Loading rate [N/ms].
-    """
-    peak = impact_peak(result)
-    return metrics.loading_rate_20_80(result.t, result.grf, peak=peak) / 1e3
-
-
 @dataclass(frozen=True)
-class ImpactMetrics:
-    """Nigg & Liu's outcome variables of one simulated stance (NaN where undefined).
+class LNMetrics:
+    """Nigg & Liu's outcome variables of one simulated stance.
+
+    The impact part is the library's record of the impact of a curve
+    (:class:`runimpact.metrics.ImpactMetrics`, rule ``"simulated"``); the
+    rest are the body kinematics Nigg & Liu report.  The properties give
+    the impact part under Nigg & Liu's names.  NaN where undefined (no
+    impact peak: ``impact.kind is None``).
 
     Attributes
     ----------
-    fzi : float
-        Impact peak, Fzi [N] (:func:`find_impact_peak`).
-    t_fzi : float
-        Its time after touchdown [s].
-    gzi_max : float
-        Maximal instantaneous loading rate before the peak on the output grid [N/ms].
-    gzi_2080 : float
-        20--80 % slope of the rise to the peak [N/ms].
-    gzi_mean : float
-        Mean rate from touchdown to the peak, (Fzi - F(0)) / t_zi [N/ms].
+    impact : runimpact.metrics.ImpactMetrics
+        Impact peak, its time and the loading rates [N, s, N/s].
     az : float
         Maximal deceleration of the lower rigid mass m1 [m/s^2] (positive).
     az_m2 : float
@@ -526,25 +433,48 @@ class ImpactMetrics:
         touchdown position over the record [m].
     dz_100 : float
         The same within the first 100 ms [m].
-    bw : float
-        Body weight, m g [N].
     """
 
-    fzi: float
-    t_fzi: float
-    gzi_max: float
-    gzi_2080: float
-    gzi_mean: float
+    impact: metrics.ImpactMetrics
     az: float
     az_m2: float
     dz: float
     dz_100: float
-    bw: float
+
+    @property
+    def fzi(self) -> float:
+        """Impact peak, Fzi [N]."""
+        return self.impact.peak
+
+    @property
+    def t_fzi(self) -> float:
+        """Time of the impact peak after touchdown [s]."""
+        return self.impact.time
+
+    @property
+    def gzi_max(self) -> float:
+        """Maximal instantaneous loading rate before the peak on the output grid [N/s]."""
+        return self.impact.loading_rate_max
+
+    @property
+    def gzi_2080(self) -> float:
+        """20--80 % slope of the rise to the peak [N/s]."""
+        return self.impact.loading_rate_20_80
+
+    @property
+    def gzi_mean(self) -> float:
+        """Mean rate from touchdown to the peak, (Fzi - F(0)) / t_zi [N/s]."""
+        return self.impact.loading_rate_mean
+
+    @property
+    def bw(self) -> float:
+        """Body weight, m g [N]."""
+        return self.impact.body_weight
 
     @property
     def fzi_bw(self) -> float:
         """Impact peak [BW]."""
-        return self.fzi / self.bw
+        return self.impact.peak_bw
 
     @property
     def az_g(self) -> float:
@@ -552,12 +482,14 @@ class ImpactMetrics:
         return self.az / G
 
     def as_dict(self) -> dict:
-        """The fields as a dict."""
-        return dataclasses.asdict(self)
+        """The values as a flat dict: Nigg & Liu's names, SI units."""
+        return {"fzi": self.fzi, "t_fzi": self.t_fzi, "gzi_max": self.gzi_max,
+                "gzi_2080": self.gzi_2080, "gzi_mean": self.gzi_mean, "az": self.az,
+                "az_m2": self.az_m2, "dz": self.dz, "dz_100": self.dz_100, "bw": self.bw}
 
 
-def impact_metrics(t, f, x, a, bw: float) -> ImpactMetrics:
-    """Outcome variables of one LN stance from its arrays.
+def ln_metrics(t, f, x, a, body_weight: float) -> LNMetrics:
+    """Nigg & Liu's outcome variables of one LN stance from its arrays.
 
     Parameters
     ----------
@@ -569,38 +501,26 @@ def impact_metrics(t, f, x, a, bw: float) -> ImpactMetrics:
         Displacements of m1..m4 [m], downward (``x - x[0]`` is used).
     a : array_like, shape (m, 4)
         Accelerations of m1..m4 [m/s^2], downward positive.
-    bw : float
+    body_weight : float
         Body weight [N].
 
     Returns
     -------
-    ImpactMetrics
+    LNMetrics
     """
     t = np.asarray(t, dtype=float)
-    f = np.asarray(f, dtype=float)
     x = np.asarray(x, dtype=float)
     a = np.asarray(a, dtype=float)
-    nan = float("nan")
-    pk = find_impact_peak(t, f)
-    if pk is None:
-        fzi = t_fzi = g_max = g2080 = gmean = nan
-    else:
-        fzi, t_fzi = pk.value, pk.time
-        g_max = metrics.loading_rate_max(t, f, until=pk.time) / 1e3
-        g2080 = metrics.loading_rate_20_80(t, f, peak=pk) / 1e3
-        gmean = (pk.value - f[0]) / pk.time / 1e3
+    impact = metrics.impact_metrics(t, f, body_weight, rule="simulated")
     # Deceleration = upward acceleration; the library's a is downward positive.
-    az = float(np.max(-a[:, 0]))
-    az2 = float(np.max(-a[:, 1]))
     dx3 = x[:, 2] - x[0, 2]
-    return ImpactMetrics(float(fzi), float(t_fzi), float(g_max), float(g2080), float(gmean),
-                         az, az2, float(np.max(dx3)), float(np.max(dx3[t <= 0.1 + 1e-12])),
-                         float(bw))
+    return LNMetrics(impact, float(np.max(-a[:, 0])), float(np.max(-a[:, 1])),
+                     float(np.max(dx3)), float(np.max(dx3[t <= 0.1 + 1e-12])))
 
 
-def result_metrics(result: SimulationResult) -> ImpactMetrics:
-    """:func:`impact_metrics` of a :class:`~runimpact.SimulationResult` of the LN model."""
-    return impact_metrics(result.t, result.grf, result.x, result.a, result.body_weight())
+def result_metrics(result: SimulationResult) -> LNMetrics:
+    """:func:`ln_metrics` of a :class:`~runimpact.SimulationResult` of the LN model."""
+    return ln_metrics(result.t, result.grf, result.x, result.a, result.body_weight())
 
 
 # ---------------------------------------------------------------------------
@@ -620,7 +540,7 @@ class LNSweep:
         GRF [N], NaN-padded after a run stopped.
     params : dict
         Swept parameter -> array of values [SI].
-    metrics : list of ImpactMetrics
+    metrics : list of LNMetrics
         One per run.
     """
 
@@ -633,7 +553,7 @@ class LNSweep:
         return len(self.metrics)
 
     def get(self, name: str) -> np.ndarray:
-        """Array of one metric (an :class:`ImpactMetrics` field or property) over the runs."""
+        """Array of one metric (an :class:`LNMetrics` field or property) over the runs."""
         return np.array([getattr(m, name) for m in self.metrics], dtype=float)
 
 
@@ -676,7 +596,8 @@ def sweep_ln(params: Mapping[str, object], *, condition: str = "hard", v0: float
     ----------
     params : mapping
         Parameter name -> array of values [SI] (equal lengths; scalars
-        broadcast), as for :func:`runimpact.sweep`.
+        broadcast), as for :func:`runimpact.sweep`; empty for one run of
+        the base model.
     condition, v0, masses, preload
         The base model (:func:`ln_model`).
     t_end, dt : float, optional
@@ -692,7 +613,9 @@ def sweep_ln(params: Mapping[str, object], *, condition: str = "hard", v0: float
     """
     base = ln_model(condition, v0=v0, masses=masses, preload=preload, **fixed)
     arrays = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in params.items()}
-    runs = max([len(a) for a in arrays.values()] or [1])
+    if not arrays:               # one run of the base model: a sweep over its own m1
+        arrays = {"m1": np.array([base.values()["m1"]])}
+    runs = max(len(a) for a in arrays.values())
     arrays = {k: np.broadcast_to(a, (runs,)) if len(a) == 1 else a for k, a in arrays.items()}
     c = compiled(base)
     n = base.n
@@ -713,8 +636,8 @@ def sweep_ln(params: Mapping[str, object], *, condition: str = "hard", v0: float
             deriv = np.empty_like(y)
             c.evaluate(y, p, outs, deriv)
             bw = vals["g"] * sum(vals[b.mass] for b in m.bodies)
-            ms.append(impact_metrics(s.t[:k], s.grf[i, :k], y[:, :n], deriv[:, n:],
-                                     bw if bw > 0 else G * sum(vals[b.mass] for b in m.bodies)))
+            ms.append(ln_metrics(s.t[:k], s.grf[i, :k], y[:, :n], deriv[:, n:],
+                                 bw if bw > 0 else G * sum(vals[b.mass] for b in m.bodies)))
     return LNSweep(t=t, grf=np.vstack(grf_rows), params={k: np.asarray(a) for k, a in arrays.items()},
                    metrics=ms)
 
@@ -733,7 +656,7 @@ class CouplingSweep:
         Damping values [N s/m].
     fzi_bw, az_g, dz_mm, gzi_max, gzi_2080 : ndarray (nk, nc)
         Impact peak [BW], max deceleration of m1 [g], max displacement of
-        m3 over the record [mm], loading rates [N/ms].
+        m3 over the record [mm], loading rates [N/s].
     dz100_mm : ndarray (nk, nc)
         Max displacement of m3 within 100 ms [mm].
     """
@@ -919,10 +842,10 @@ def integrator_check(conditions: Sequence[str] = tuple(CONDITIONS),
     rows = []
     for cond in conditions:
         lib = simulate_ln(cond, t_end=t_end, dt=dt, **overrides)
-        p_lib = find_impact_peak(lib.t, lib.grf)
+        p_lib = metrics.impact_peak(lib.t, lib.grf, rule="simulated")
         for method in methods:
             t, f, _ = simulate_independent(cond, method, t_end=t_end, dt=dt, **overrides)
-            p_ref = find_impact_peak(t, f)
+            p_ref = metrics.impact_peak(t, f, rule="simulated")
             k = min(len(t), len(lib.t))
             rows.append({"condition": cond, "method": method, "fzi_lib": p_lib.value,
                          "fzi_ref": p_ref.value, "t_lib": p_lib.time, "t_ref": p_ref.time,
@@ -980,7 +903,7 @@ def variant_table(variants: Mapping[str, dict] | None = None,
     -------
     list of dict
         One row per variant: ``variant`` and, per condition, its
-        :class:`ImpactMetrics` under the condition's name.
+        :class:`LNMetrics` under the condition's name.
     """
     variants = VARIANTS if variants is None else variants
     rows = []
@@ -995,7 +918,7 @@ def variant_table(variants: Mapping[str, dict] | None = None,
 def loading_rate_definitions(conditions: Sequence[str] = tuple(CONDITIONS),
                              grids: Sequence[float] = (1e-5, 1e-4, 1e-3),
                              windows: Sequence[float] = (1e-3, 5e-3), **overrides) -> dict:
-    """The loading rate of each condition by several definitions [N/ms].
+    """The loading rate of each condition by several definitions [N/s].
 
     Parameters
     ----------
@@ -1010,21 +933,23 @@ def loading_rate_definitions(conditions: Sequence[str] = tuple(CONDITIONS),
     Returns
     -------
     dict
-        Definition label -> {condition: rate [N/ms]}.
+        Definition label -> {condition: rate [N/s]}.
     """
     out: dict[str, dict] = {}
     for cond in conditions:
         ref = simulate_ln(cond, **overrides)
-        pk = impact_peak(ref)
+        m = result_metrics(ref)
+        if not m.impact.found:
+            raise ValueError(f"the GRF of condition {cond!r} has no impact peak")
         for dt in grids:
-            r = simulate_ln(cond, dt=dt, t_end=pk.time + 2 * dt, **overrides)
+            r = simulate_ln(cond, dt=dt, t_end=m.t_fzi + 2 * dt, **overrides)
             key = f"max dF/dt, {1e3 * dt:g} ms grid"
-            out.setdefault(key, {})[cond] = metrics.loading_rate_max(r.t, r.grf, until=pk.time) / 1e3
+            out.setdefault(key, {})[cond] = metrics.loading_rate_max(r.t, r.grf, until=m.t_fzi)
         for w in windows:
             key = f"mean over 0-{1e3 * w:g} ms"
-            out.setdefault(key, {})[cond] = metrics.loading_rate_mean(ref.t, ref.grf, 0.0, w) / 1e3
-        out.setdefault("mean touchdown to peak", {})[cond] = (pk.value - ref.grf[0]) / pk.time / 1e3
-        out.setdefault("20-80 % of the rise", {})[cond] = loading_rate_20_80(ref)
+            out.setdefault(key, {})[cond] = metrics.loading_rate_mean(ref.t, ref.grf, 0.0, w)
+        out.setdefault("mean touchdown to peak", {})[cond] = m.gzi_mean
+        out.setdefault("20-80 % of the rise", {})[cond] = m.gzi_2080
     return out
 
 
@@ -1055,7 +980,7 @@ class SearchResult:
     t_fzi : dict
         Condition -> its time [s].
     gzi_2080 : dict
-        Condition -> 20--80 % loading rate [N/ms].
+        Condition -> 20--80 % loading rate [N/s].
     max_rel_error : float
         Largest relative error of the fitted peaks [-].
     checks : dict
@@ -1159,7 +1084,7 @@ def search_conditions(free: Sequence[str], *, masses: str = "2000",
     report : sequence of str, optional
         Conditions whose metrics are reported at the solution.
     targets : mapping, optional
-        Condition -> target peak [N] (default :data:`PUBLISHED_FZI`).
+        Condition -> target peak [N] (default :func:`published_fzi`).
     start : mapping, optional
         Starting values (default mid-bracket guesses).
     label : str, optional
@@ -1175,7 +1100,7 @@ def search_conditions(free: Sequence[str], *, masses: str = "2000",
     unknown = [f for f in free if f not in _SEARCH_BOUNDS]
     if unknown:
         raise ValueError(f"unknown search variable(s) {unknown}; known: {sorted(_SEARCH_BOUNDS)}")
-    targets = PUBLISHED_FZI if targets is None else targets
+    targets = published_fzi() if targets is None else targets
     lo = np.array([_SEARCH_BOUNDS[f][0] for f in free])
     hi = np.array([_SEARCH_BOUNDS[f][1] for f in free])
     x0 = np.array([(start or {}).get(f, _SEARCH_BOUNDS[f][2]) for f in free], dtype=float)
@@ -1197,9 +1122,9 @@ def search_conditions(free: Sequence[str], *, masses: str = "2000",
     implausible = tuple(f for f, v in x.items() if not PLAUSIBLE[f][0] <= v <= PLAUSIBLE[f][1])
     checks = {c: ms[c].fzi / targets[c] - 1.0 for c in report if c not in fit and c in targets}
     if "hard" in ms:
-        checks["t_hard"] = ms["hard"].t_fzi / LN00_PEAK[1] - 1.0
-    checks.update({f"Gzi {c}": ms[c].gzi_2080 / PUBLISHED_GZI[c] - 1.0
-                   for c in report if c in PUBLISHED_GZI})
+        checks["t_hard"] = ms["hard"].t_fzi / LN00_PEAK_TIME - 1.0
+    gzi = published_gzi()
+    checks.update({f"Gzi {c}": ms[c].gzi_2080 / gzi[c] - 1.0 for c in report if c in gzi})
     return SearchResult(label=label or " + ".join(free), free=free, masses=masses, x=x,
                         fzi={c: m.fzi for c, m in ms.items()},
                         t_fzi={c: m.t_fzi for c, m in ms.items()},
@@ -1350,7 +1275,7 @@ def negligible(reference: float, varied, *, tol: float = DEFAULT_RTOL) -> bool:
     return bool(np.max(np.abs(v / reference - 1.0)) < tol)
 
 
-def k4_variation(grid: Mapping[str, np.ndarray] | None = None, **kwargs) -> tuple[ImpactMetrics, LNSweep]:
+def k4_variation(grid: Mapping[str, np.ndarray] | None = None, **kwargs) -> tuple[LNMetrics, LNSweep]:
     """Metrics of the hard shoe with k4 and c4 varied over a grid.
 
     Parameters
@@ -1362,7 +1287,7 @@ def k4_variation(grid: Mapping[str, np.ndarray] | None = None, **kwargs) -> tupl
 
     Returns
     -------
-    reference : ImpactMetrics
+    reference : LNMetrics
         The typical system.
     varied : LNSweep
         Every combination of the grid.
@@ -1417,7 +1342,7 @@ def plausible_envelope(v=np.linspace(0.2, 1.0, 9), *, rtol: float = DEFAULT_RTOL
     the 2000 or the 1999 masses, springs unstretched or at static
     equilibrium.  For each variant the hard- and soft-shoe peaks are
     computed; a variant *reaches* the publication when both are within
-    ``rtol`` of 1339 and 1187 N.
+    ``rtol`` of the published hard- and soft-shoe peaks (:func:`published_fzi`).
 
     Parameters
     ----------
@@ -1433,12 +1358,13 @@ def plausible_envelope(v=np.linspace(0.2, 1.0, 9), *, rtol: float = DEFAULT_RTOL
         peaks) and ``rows`` (every variant).
     """
     v = np.atleast_1d(np.asarray(v, dtype=float))
+    pub = published_fzi()
     rows = []
     for masses, preload, which in itertools.product(("2000", "1999"), (0.0, 1.0), ("all", "foot")):
         res = velocity_sensitivity(v, which=which, masses=masses, preload=preload)
         fh, fs = res["hard"].get("fzi"), res["soft"].get("fzi")
         for i, vi in enumerate(v):
-            err = max(abs(fh[i] / PUBLISHED_FZI["hard"] - 1), abs(fs[i] / PUBLISHED_FZI["soft"] - 1))
+            err = max(abs(fh[i] / pub["hard"] - 1), abs(fs[i] / pub["soft"] - 1))
             rows.append({"masses": masses, "preload": preload, "which": which, "v": float(vi),
                          "hard": float(fh[i]), "soft": float(fs[i]),
                          "max_rel_error": float(err) if np.isfinite(err) else float("inf")})
@@ -1515,15 +1441,22 @@ class LNExplorer:
         Returns
         -------
         dict
-            ``x``: time [ms]; ``curves``: GRF [BW]; ``metrics``: :attr:`METRICS`.
+            ``x``: time [ms]; ``curves``: GRF [BW]; ``metrics``: :attr:`METRICS`,
+            in the display units their names give (loading rates in N/ms).
         """
         key = (str(shoe), float(k1), float(c1), float(k2), float(c2), float(v0))
         if key not in self._data:
             raise KeyError(f"{key} is not a grid point of the explorer")
         f, m = self._data[key]
         return {"x": 1e3 * self.t, "curves": {"GRF": f / m.bw},
-                "metrics": dict(zip(self.METRICS, (m.fzi_bw, m.fzi, 1e3 * m.t_fzi, m.gzi_2080,
-                                                   m.gzi_max, m.az_g)))}
+                "metrics": dict(zip(self.METRICS, (m.fzi_bw, m.fzi, 1e3 * m.t_fzi,
+                                                   _per_ms(m.gzi_2080), _per_ms(m.gzi_max),
+                                                   m.az_g)))}
+
+
+def _per_ms(rate: float) -> float:
+    """A loading rate [N/s] in N/ms, the unit Nigg & Liu and the targets file print."""
+    return rate / 1e3
 
 
 # ---------------------------------------------------------------------------
@@ -1547,7 +1480,7 @@ _DISCREPANCY = ("Known Liu-Nigg discrepancy: Zadpoor & Nikooyan (2006) showed th
                 "simulation was not correct; investigated in the liu-nigg chapter.")
 
 _FZI = ("Fzi = first GRF maximum within 100 ms of prominence >= 2 % of the maximum "
-        "(metrics.impact_peak; find_impact_peak)")
+        "(metrics.impact_peak, rule 'simulated')")
 
 _GRID_TEXT = ("k1 1-16 kN/m x c1 100-600 N s/m and k2 2-16 kN/m x c2 250-1300 N s/m "
               "(liu_nigg.COUPLING_GRID: from the hard1/hard2 values to 16 kN/m and twice the "
@@ -1559,7 +1492,10 @@ _GRID_TEXT = ("k1 1-16 kN/m x c1 100-600 N s/m and k2 2-16 kN/m x c2 250-1300 N 
             "nl99.soft.loading_rate", "ln00.hard.impact_peak", "nl99.hard1.impact_peak",
             "nl99.hard2.impact_peak", "nl99.hard12.loading_rate", chapter="liu-nigg")
 def published_conditions() -> Mapping[str, Outcome]:
-    """Impact peaks [N] and maximal loading rates [N/ms] of the published conditions.
+    """Impact peaks [N] and maximal loading rates of the published conditions.
+
+    The loading rates are computed in N/s and reported in N/ms, the unit of
+    the targets.
 
     Returns
     -------
@@ -1567,7 +1503,8 @@ def published_conditions() -> Mapping[str, Outcome]:
         Target id -> :class:`runimpact.scorecard.Outcome`.
     """
     runs = {c: simulate_ln(c) for c in CONDITIONS}
-    peaks = {c: impact_peak(r) for c, r in runs.items()}
+    peaks = {c: fzi_peak(r) for c, r in runs.items()}
+    res = {c: result_metrics(r) for c, r in runs.items()}
     out = {}
     for c in ("hard", "soft", "hard1", "hard2"):
         p = peaks[c]
@@ -1576,13 +1513,13 @@ def published_conditions() -> Mapping[str, Outcome]:
     p = peaks["hard"]
     out["ln00.hard.impact_peak"] = Outcome(
         p.value, f"{_setup('hard')}. {_FZI}: {p.value:.0f} N at {1e3 * p.time:.1f} ms, where Liu & "
-                 f"Nigg (2000) report about 23 ms. {_DISCREPANCY}")
+                 f"Nigg (2000) report about {1e3 * LN00_PEAK_TIME:.0f} ms. {_DISCREPANCY}")
     for c in ("hard", "soft"):
         r = runs[c]
-        lr = max_loading_rate(r)
+        lr = _per_ms(res[c].gzi_max)
         fine = simulate_ln(c, t_end=peaks[c].time, dt=DT / 10)
-        lr_fine = max_loading_rate(fine, until=peaks[c].time)
-        lr2080 = loading_rate_20_80(r)
+        lr_fine = _per_ms(metrics.loading_rate_max(fine.t, fine.grf, until=peaks[c].time))
+        lr2080 = _per_ms(res[c].gzi_2080)
         d = r.model.values()["d"]
         out[f"nl99.{c}.loading_rate"] = Outcome(
             lr,
@@ -1593,15 +1530,15 @@ def published_conditions() -> Mapping[str, Outcome]:
             f"{DT * 1e2:g} ms grid); the 20-80 % slope of the rise to the impact peak "
             f"(metrics.loading_rate_20_80) is {lr2080:.1f} N/ms. Nigg & Liu (1999) do not state "
             f"their definition. {_DISCREPANCY}")
-    g1, g2 = max_loading_rate(runs["hard1"]), max_loading_rate(runs["hard2"])
-    l1, l2 = loading_rate_20_80(runs["hard1"]), loading_rate_20_80(runs["hard2"])
+    g1, g2 = _per_ms(res["hard1"].gzi_max), _per_ms(res["hard2"].gzi_max)
+    l1, l2 = _per_ms(res["hard1"].gzi_2080), _per_ms(res["hard2"].gzi_2080)
     out["nl99.hard12.loading_rate"] = Outcome(
         0.5 * (g1 + g2),
         f"Mean of the Gzi of hard1 ({g1:.1f} N/ms) and hard2 ({g2:.1f} N/ms), same definition as "
         f"nl99.hard.loading_rate (max dF/dt before the impact peak on the {DT * 1e3:g} ms grid; "
-        f"hard: {max_loading_rate(runs['hard']):.1f} N/ms): as published, the couplings leave it "
+        f"hard: {_per_ms(res['hard'].gzi_max):.1f} N/ms): as published, the couplings leave it "
         f"unchanged, but its value is the grid's first-interval rate. 20-80 % slopes: hard1 "
-        f"{l1:.1f}, hard2 {l2:.1f}, hard {loading_rate_20_80(runs['hard']):.1f} N/ms. "
+        f"{l1:.1f}, hard2 {l2:.1f}, hard {_per_ms(res['hard'].gzi_2080):.1f} N/ms. "
         f"{_setup('hard1')}. {_DISCREPANCY}")
     return out
 
@@ -1669,9 +1606,9 @@ def published_claims() -> Mapping[str, Outcome]:
         + ". Over the coupling grid: Fzi spans " + "; ".join(
             f"{ranges[i][0]:.3f} BW along c{i} (k{i} typical) vs {ranges[i][1]:.3f} BW along k{i} "
             f"(c{i} typical)" for i in sw) + ".")
-    runs = {c: simulate_ln(c) for c in ("hard", "soft")}
-    g = {c: loading_rate_20_80(r) for c, r in runs.items()}
-    gm = {c: max_loading_rate(r) for c, r in runs.items()}
+    runs = {c: result_metrics(simulate_ln(c)) for c in ("hard", "soft")}
+    g = {c: m.gzi_2080 for c, m in runs.items()}
+    gm = {c: m.gzi_max for c, m in runs.items()}
     coupled = np.concatenate([s.gzi_2080.ravel() for s in sw.values()])
     coupled_m = np.concatenate([s.gzi_max.ravel() for s in sw.values()])
     v2080 = shoe_not_coupling(g["hard"], g["soft"], coupled)
@@ -1680,11 +1617,12 @@ def published_claims() -> Mapping[str, Outcome]:
         v2080,
         "Test: Gzi(hard) > Gzi(soft) and the spread of Gzi over the coupling grid (" + _GRID_TEXT
         + f") is below 10 % of the shoe effect. With Gzi = 20-80 % slope of the rise (bounded, "
-        f"grid-independent): hard {g['hard']:.1f}, soft {g['soft']:.1f} N/ms, coupling spread "
-        f"{np.nanmax(coupled) - np.nanmin(coupled):.2f} N/ms -> {'holds' if v2080 else 'fails'}. "
+        f"grid-independent): hard {_per_ms(g['hard']):.1f}, soft {_per_ms(g['soft']):.1f} N/ms, "
+        f"coupling spread {_per_ms(np.nanmax(coupled) - np.nanmin(coupled)):.2f} N/ms -> "
+        f"{'holds' if v2080 else 'fails'}. "
         f"With max dF/dt on the 0.1 ms grid (the scorecard's Gzi, unbounded as the grid is "
-        f"refined): hard {gm['hard']:.1f}, soft {gm['soft']:.1f} N/ms (the soft shoe is higher), "
-        f"spread {np.nanmax(coupled_m) - np.nanmin(coupled_m):.2f} N/ms -> "
+        f"refined): hard {_per_ms(gm['hard']):.1f}, soft {_per_ms(gm['soft']):.1f} N/ms (the soft "
+        f"shoe is higher), spread {_per_ms(np.nanmax(coupled_m) - np.nanmin(coupled_m)):.2f} N/ms -> "
         f"{'holds' if vmax else 'fails'}. The verdict uses the 20-80 % definition.")
     ref, var = k4_variation()
     checks = {"Fzi": (ref.fzi, var.get("fzi")), "Gzi 20-80 %": (ref.gzi_2080, var.get("gzi_2080")),
@@ -1714,7 +1652,8 @@ def ln_incorrect() -> Mapping[str, Outcome]:
     rows = integrator_check(methods=("Radau",))
     lib = {r["condition"]: r["fzi_lib"] for r in rows}
     ref = {r["condition"]: r["fzi_ref"] for r in rows}
-    unreachable = published_unreachable(lib, ref, PUBLISHED_FZI)
+    pub = published_fzi()
+    unreachable = published_unreachable(lib, ref, pub)
     env = plausible_envelope()
     verdict = unreachable and not env["reaches"]
     b = env["best"]
@@ -1725,10 +1664,10 @@ def ln_incorrect() -> Mapping[str, Outcome]:
         "conditions the library's integrator and solve_ivp (Radau) on hand-typed equations agree "
         f"(largest relative difference of the peaks {worst:.1e}) and every published impact peak "
         "(hard, soft, hard1, hard2) lies outside the 2 % tolerance: "
-        + ", ".join(f"{c} {lib[c]:.0f} vs {p:.0f} N" for c, p in PUBLISHED_FZI.items())
+        + ", ".join(f"{c} {lib[c]:.0f} vs {p:.0f} N" for c, p in pub.items())
         + f"; (2) none of {env['n']} plausible variants (touchdown velocity 0.2-1.0 m/s of all "
         "masses or of the foot only, 2000 or 1999 masses, springs unstretched or at static "
-        "equilibrium) gives both 1339 and 1187 N within 2 %; the closest is "
+        f"equilibrium) gives both {pub['hard']:.0f} and {pub['soft']:.0f} N within 2 %; the closest is "
         f"{b['which']} v = {b['v']:.1f} m/s, {b['masses']} masses, preload {b['preload']:g}: "
         f"{b['hard']:.0f} / {b['soft']:.0f} N. Claim holds if (1) and (2). The review's second "
         "half (the correctly simulated model does not match experiments) is not tested here.")}

@@ -6,7 +6,8 @@ models give an impact and an active peak.  The test here simulates the
 library's one-body models -- the 1-D hopping model (``"hopping-1d"``) and
 the 2-D spring-mass runner (``"spring-mass-2d"``) -- over a small grid of
 stiffnesses and touchdown conditions, and the four-body Liu & Nigg model as
-published (hard shoe, 0.6 m/s), and counts the peaks of each GRF curve.
+published (catalogue ``"liu-nigg"``, hard shoe, touchdown 0.6 m/s), and
+counts the peaks of each GRF curve.
 
 Peak count
 ----------
@@ -14,10 +15,10 @@ A *peak* is a local maximum of the GRF whose topographic prominence is at
 least :data:`runimpact.metrics.IMPACT_MIN_PROMINENCE` (2 %) of the curve's
 maximum -- the threshold :func:`runimpact.metrics.impact_peak` uses.  A
 curve is single-peaked when it has exactly one such maximum and
-:func:`~runimpact.studies.liu_nigg.find_impact_peak` (built on
-:func:`runimpact.metrics.impact_peak`) finds no impact peak; it has an
-impact and an active peak when it has exactly two, the first being the
-impact peak and the second :func:`runimpact.metrics.active_peak`.
+:func:`runimpact.metrics.impact_peak` (``rule="simulated"``) finds no
+impact peak; it has an impact and an active peak when it has exactly two,
+the first being the impact peak and the second
+:func:`runimpact.metrics.active_peak`.
 
 The claim holds only if every one-body curve is single-peaked and the LN
 curve has an impact and an active peak.
@@ -35,13 +36,16 @@ from .. import metrics
 from ..catalogue import model
 from ..scorecard import Outcome, reproduces
 from ..simulate import SimulationResult, simulate
-from .liu_nigg import V0, find_impact_peak, simulate_ln
 
-__all__ = ["ONE_BODY_CASES", "T_END", "PeakCount", "count_peaks", "one_body_curves",
-           "single_peak_claim"]
+__all__ = ["ONE_BODY_CASES", "T_END", "LN_T_END", "LN_DT", "PeakCount", "count_peaks",
+           "one_body_curves", "single_peak_claim"]
 
 #: Longest simulated stance of a one-body model [s] (every case takes off earlier).
 T_END = 1.0
+#: Simulated time [s] and output interval [s] of the four-body Liu & Nigg
+#: curve (Nigg & Liu 1999 simulated 250 ms).
+LN_T_END = 0.25
+LN_DT = 1e-4
 
 #: One-body cases: (catalogue name, parameter overrides in SI units).  Hopping:
 #: k_ver [N/m] x v0 [m/s]; spring-mass: k_leg [N/m] over 7-16 kN/m (Farley &
@@ -68,8 +72,8 @@ class PeakCount:
     values : tuple of float
         Their forces, F [N].
     impact : metrics.Peak or None
-        The impact peak by :func:`runimpact.studies.liu_nigg.find_impact_peak`
-        (:func:`runimpact.metrics.impact_peak`), or None.
+        The impact peak by :func:`runimpact.metrics.impact_peak`
+        (``rule="simulated"``), or None.
     active : metrics.Peak
         The active peak by :func:`runimpact.metrics.active_peak`.
     """
@@ -111,7 +115,7 @@ def count_peaks(t, f) -> PeakCount:
     f = np.asarray(f, dtype=float)
     threshold = metrics.IMPACT_MIN_PROMINENCE * float(np.max(f))
     idx, _ = signal.find_peaks(f, prominence=max(threshold, np.finfo(float).tiny))
-    impact = find_impact_peak(t, f)
+    impact = metrics.impact_peak(t, f, rule="simulated")
     active = metrics.active_peak(t, f, impact=impact)
     return PeakCount(int(idx.size), tuple(int(i) for i in idx), tuple(float(t[i] - t[0]) for i in idx),
                      tuple(float(f[i]) for i in idx), impact, active)
@@ -164,16 +168,18 @@ def single_peak_claim() -> Mapping[str, Outcome]:
         ``{"review.claim.one_body_single_peak": Outcome(bool, note)}``.
     """
     counts = [(name, params, count_peaks(r.t, r.grf)) for name, params, r in one_body_curves()]
-    ln = simulate_ln("hard")
+    ln_model = model("liu-nigg", shoe="hard")
+    ln = simulate(ln_model, LN_T_END, dt=LN_DT)
     ln_count = count_peaks(ln.t, ln.grf)
     bad = [_label(n, p) + f" ({c.n} peaks)" for n, p, c in counts if not c.single]
     holds = not bad and ln_count.impact_and_active
     note = (f"Peaks = local maxima of prominence >= {100 * metrics.IMPACT_MIN_PROMINENCE:g} % of the "
             f"curve maximum (metrics threshold); impact peak by metrics.impact_peak "
-            f"(liu_nigg.find_impact_peak). One-body curves, each simulated to take-off: "
+            f"(rule 'simulated'). One-body curves, each simulated to take-off: "
             f"{_grid_text()}: ")
     note += ("one peak each" if not bad else "not single-peaked: " + "; ".join(bad)) + ". "
-    note += (f"Four-body LN as published (hard shoe, {V0:g} m/s, {1e3 * ln.t[-1]:.0f} ms): "
+    note += (f"Four-body LN as published (hard shoe, {ln_model.params['v1_0']:g} m/s, "
+             f"{1e3 * ln.t[-1]:.0f} ms): "
              f"{ln_count.n} peaks")
     if ln_count.n:
         note += " (" + ", ".join(f"{v:.0f} N at {1e3 * t:.1f} ms"

@@ -23,7 +23,7 @@ This module holds
   (:func:`sensitivity`, :class:`Sensitivity`);
 * conversions between laws: the linear stiffness a nonlinear shoe "is" at a
   load (:func:`stiffness_at_load`);
-* the heel-element impact test of Miller & Hamill (:data:`MH_SLOPES`,
+* the heel-element impact test of Miller & Hamill (:func:`mh_slopes`,
   :func:`heel_element`, :func:`identify_heel_element`,
   :func:`minimum_chord_slope`);
 * the sign and the exponents of the damping term (:func:`wright_readings`,
@@ -103,7 +103,8 @@ from ..contact import (WRIGHT_PENDULUM, AndersonPandyContact, ContactLaw, HuntCr
                        KluteBergeContact, LinearContact, LiuNiggContact, WrightContact,
                        linearised_stiffness, secant_stiffness, wright_area_factor)
 from ..fit import FitResult, fit_grf
-from ..models import GROUND, Body, Contact, MSDModel, Parameter
+from .. import scorecard
+from ..models import MSDModel, mass_on_contact
 from ..scorecard import Outcome, reproduces
 from ..simulate import simulate, sweep
 
@@ -112,7 +113,7 @@ __all__ = [
     "pendulum_model", "PendulumTest", "pendulum_test", "pendulum_tests", "impact_slopes",
     "SLOPE_DEFINITIONS", "LAW_FITS", "LawFit", "fit_law", "multistart_fits", "profile_fits",
     "noisy_fits", "spread", "Sensitivity", "sensitivity", "stiffness_at_load",
-    "compression_at_load", "MH_SLOPES", "HEEL_TEST", "heel_element", "HeelIdentification",
+    "compression_at_load", "mh_slopes", "HEEL_TEST", "heel_element", "HeelIdentification",
     "identify_heel_element", "heel_identifications", "minimum_chord_slope",
     "wright_readings", "loading_rate_vs_interval", "touchdown_loading_rate", "ShoeExplorer",
     "pendulum_setup_check",
@@ -227,6 +228,9 @@ def _as_shoe(s) -> Shoe:
 def pendulum_model(s, *, mass: float = PENDULUM_MASS, velocity: float = PENDULUM_VELOCITY) -> MSDModel:
     """One-body model of a pendulum impact test on shoe ``s``.
 
+    :func:`runimpact.models.mass_on_contact` with the shoe's law and values,
+    without gravity (the pendulum swings horizontally at impact).
+
     Parameters
     ----------
     s : Shoe or str
@@ -239,28 +243,19 @@ def pendulum_model(s, *, mass: float = PENDULUM_MASS, velocity: float = PENDULUM
     Returns
     -------
     MSDModel
-        Parameters ``m`` [kg], ``v0`` [m/s] and the law's roles; no gravity
-        (the pendulum swings horizontally at impact).
+        Parameters ``m`` [kg], ``v0`` [m/s] and the law's roles; no gravity.
     """
     s = _as_shoe(s)
     law = s.law
-    params = [Parameter("m", mass, "kg", "pendulum mass", 0.0, strict=True),
-              Parameter("v0", velocity, "m/s", "pendulum velocity at first contact", 0.0, strict=True)]
-    params += [Parameter(r, float(s.values[r]), law.units.get(r, ""), f"shoe parameter {r}")
-               for r in law.roles]
-    for p in params[:2]:
-        p.checked(p.value)
-    return MSDModel(
-        name=f"pendulum-{type(law).__name__}", title=f"Pendulum impact test: {s.label}",
-        bodies=(Body("m1", "m", "pendulum bob"),),
-        elements=(Contact("F_g", GROUND, "m1", law),),
-        parameters=tuple(params), touchdown_velocity=("v0",), gravity=False,
+    return mass_on_contact(
+        law, {law.param(r): s.values[r] for r in law.roles}, mass=mass, velocity=velocity,
+        gravity=False, name=f"pendulum-{type(law).__name__}",
+        title=f"Pendulum impact test: {s.label}", label="pendulum bob",
         citation="aerts1993; wright1998", source=s.source,
         sketch="""
             support |=|=[ shoe ]<-- ( m ) v0      (horizontal; x = shoe deformation)
         """,
-        notes=("Horizontal pendulum: gravity does not act along the line of impact.",),
-    )
+        notes=("Horizontal pendulum: gravity does not act along the line of impact.",))
 
 
 @dataclass(frozen=True)
@@ -905,9 +900,20 @@ def stiffness_at_load(s, load: float) -> dict[str, float]:
 # Miller & Hamill's heel element
 # ---------------------------------------------------------------------------
 
-#: Heel-element impact-test force--deformation slopes of Miller & Hamill
-#: (2009, section 2.6) [N/m].
-MH_SLOPES = {"softer": 50e3, "normal": 214e3, "harder": 400e3}
+def mh_slopes() -> dict[str, float]:
+    """Heel-element impact-test force--deformation slopes of Miller & Hamill [N/m].
+
+    Miller & Hamill (2009, section 2.6), softer / normal / harder: target
+    ``mh09.shoe.slopes`` read from the targets file
+    (:func:`runimpact.scorecard.published`, printed in kN/m).
+
+    Returns
+    -------
+    dict
+        ``"softer"``, ``"normal"``, ``"harder"`` -> slope [N/m].
+    """
+    values = scorecard.published("mh09.shoe.slopes", si=True)
+    return dict(zip(("softer", "normal", "harder"), (float(v) for v in values)))
 
 #: Conditions assumed for Miller & Hamill's heel-element impact test.  The
 #: seed does not state them: it says the slopes "approximate the 'soft' and
@@ -1054,9 +1060,20 @@ def identify_heel_element(slope: float, d2: float, c: float, *, definition: str 
 
 def heel_identifications(d2_values: Sequence[float] = (30.0, 60.0, 120.0),
                          c_values: Sequence[float] = (0.0, 0.5, 1.0), *,
-                         slopes: Mapping[str, float] = MH_SLOPES,
+                         slopes: Mapping[str, float] | None = None,
                          definition: str = "chord") -> list[dict]:
     """Identify the heel element for every slope and every shape (d2, c).
+
+    Parameters
+    ----------
+    d2_values : sequence of float
+        Exponential rates of the element, d2 [1/m].
+    c_values : sequence of float
+        Damping factors of the element, c [s/m].
+    slopes : mapping, optional
+        Condition -> target slope [N/m] (default :func:`mh_slopes`).
+    definition : str, optional
+        Slope definition (:data:`SLOPE_DEFINITIONS`).
 
     Returns
     -------
@@ -1067,6 +1084,7 @@ def heel_identifications(d2_values: Sequence[float] = (30.0, 60.0, 120.0),
         ``returned_fraction`` [-], ``slopes`` (every definition) and the
         :class:`HeelIdentification` as ``identification``.
     """
+    slopes = mh_slopes() if slopes is None else slopes
     rows = []
     for (name, target), d2, c in itertools.product(slopes.items(), d2_values, c_values):
         row = {"condition": name, "target": float(target), "d2": float(d2), "c": float(c)}
@@ -1339,14 +1357,14 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
 
 @reproduces("mh09.shoe.slopes", chapter="shoes")
 def heel_slopes_check() -> Mapping[str, Outcome]:
-    """Miller & Hamill's softer / normal / harder heel slopes (50 / 214 / 400 kN/m).
+    """Miller & Hamill's softer / normal / harder heel slopes (:func:`mh_slopes`).
 
     The paper gives neither the heel element's parameters nor the impact-test
     conditions nor the slope definition, so the slopes cannot be computed
     from published inputs: the status is ``not-yet``.  The note reports what
     can be computed on the same (assumed) pendulum test -- the slopes of
     Wright's and Liu & Nigg's shoes -- and that the chapter's heel elements
-    meet 50 / 214 / 400 kN/m by construction (an identification).
+    meet the published slopes by construction (an identification).
     """
     slopes = {name: impact_slopes(pendulum_test(name))["chord"]
               for name in ("wright-soft", "wright-hard", "ln-soft", "ln-hard")}
@@ -1355,6 +1373,8 @@ def heel_slopes_check() -> Mapping[str, Outcome]:
             "the published slopes cannot be computed from published inputs. On the Wright et al. pendulum "
             f"test ({PENDULUM_MASS} kg at {PENDULUM_VELOCITY} m/s) and the 20-80 % chord "
             f"({SLOPE_DEFINITIONS['chord']}), the known shoes give [kN/m]: {listed}. The chapter "
-            "identifies Anderson-Pandy heel elements that give 50/214/400 kN/m by construction; that is "
-            "an identification, not a reproduction. Needs: the element parameters of the original.")
+            "identifies Anderson-Pandy heel elements that give "
+            + "/".join(f"{v / 1e3:g}" for v in mh_slopes().values())
+            + " kN/m by construction; that is an identification, not a reproduction. Needs: the "
+            "element parameters of the original.")
     return {"mh09.shoe.slopes": Outcome(None, note, status="not-yet")}

@@ -13,8 +13,9 @@ reading does to the vertical ground reaction force (GRF):
 - Mizrahi & Susak: Table 2 puts the larger mass on the ground element,
   against the stated 1:6 lower:upper ratio (masses probably swapped), and
   the OCR of the weight vector ``W`` can be read as ``0`` (no gravity, the
-  catalogue's declaration) or as ``[m1 g, m2 g]``.  :func:`with_gravity`
-  builds the second reading; :func:`mizrahi_readings` simulates all four.
+  catalogue's declaration) or as ``[m1 g, m2 g]``.
+  :func:`runimpact.models.with_gravity` builds the second reading;
+  :func:`mizrahi_readings` simulates all four.
 - Ozguven & Berme: ``c1`` is not available.  :func:`damping_from_ratio` is
   the review's eq 10, ``c = 2 zeta k / omega``; :func:`eq10_check` shows
   which ``omega`` reproduces the printed ``c2`` (the uncoupled
@@ -25,7 +26,7 @@ reading does to the vertical ground reaction force (GRF):
   *investigation* (labelled as such): the lower-mass touchdown velocity that
   would put the impact peak in the measured range.
 - Kim et al.: the printed ``k1 = 0.05 kN/m`` cannot carry the body
-  (:func:`static_compression`); :data:`KIM_K1_PLAUSIBLE` is a labelled
+  (:func:`static_compression`); :func:`kim_k1_plausible` is a labelled
   alternative (an assumption, with its justification).
 - Yue & Mester: :func:`upper_body_load` compares the three-body model with
   the four-body Liu--Nigg model it simplifies.
@@ -37,14 +38,10 @@ parameter varies, a model's GRF first shows a distinct impact peak, and
 Definitions
 -----------
 Impact peak
-    :func:`runimpact.studies.liu_nigg.find_impact_peak`, the rule of the
-    Liu--Nigg chapter: the first local maximum within 100 ms of touchdown
-    whose prominence is at least 2 % of the curve's maximum and which lies
-    below the later (active) maximum (:func:`runimpact.metrics.impact_peak`),
-    or, failing that, is followed by another such maximum
-    (``allow_above_active=True``: simulated impact peaks can exceed the
-    active peak, e.g. Ozguven & Berme's stiff ground contact).  A curve
-    "makes two peaks" when it has one.
+    :func:`runimpact.metrics.impact_peak` with ``rule="simulated"`` (simulated
+    impact peaks can exceed the active peak, e.g. Ozguven & Berme's stiff
+    ground contact), on the analysed window below.  A curve "makes two
+    peaks" when it has one.
 Active peak
     :func:`runimpact.metrics.active_peak` after that impact peak (the
     global maximum when there is none).
@@ -94,7 +91,6 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
@@ -105,9 +101,9 @@ from scipy import optimize
 from .. import linear, metrics
 from ..catalogue import model as catalogue_model
 from ..constants import G
-from ..models import MSDModel, Parameter
+from .. import scorecard
+from ..models import MSDModel, with_gravity
 from ..simulate import SimulationResult, simulate, sweep
-from .liu_nigg import find_impact_peak
 from ..checks import nonnegative as _nonnegative, positive as _positive
 
 __all__ = [
@@ -115,7 +111,7 @@ __all__ = [
     "DT",
     "MODELS",
     "DERRICK_MEASURED",
-    "KIM_K1_PLAUSIBLE",
+    "kim_k1_plausible",
     "KIM_K1_PRINTED",
     "KIM_K1_UNIT_SLIP",
     "OZGUVEN_ZETAS",
@@ -123,7 +119,6 @@ __all__ = [
     "first_bounce_end",
     "summarize",
     "run",
-    "with_gravity",
     "Reading",
     "mizrahi_readings",
     "mass_ratio_check",
@@ -165,13 +160,19 @@ DERRICK_MEASURED: dict[str, tuple[float, float]] = {
     "stance": (0.228, 0.243),
 }
 
-#: A plausible shoe--ground stiffness for Kim et al.'s model, k1 [N/m] -- an
-#: assumption, not a published value: the "normal" heel-element stiffness of
-#: running shoes in impact tests (214 kN/m, within the 50--400 kN/m of soft to
-#: hard shoes; Miller & Hamill 2009), above the ~118 kN/m that the model needs,
-#: with Kim et al.'s other values, to show an impact peak (the review says its
-#: parameters were identified from measured heel strikes).
-KIM_K1_PLAUSIBLE = 214.0e3
+def kim_k1_plausible() -> float:
+    """A plausible shoe--ground stiffness for Kim et al.'s model, k1 [N/m].
+
+    An assumption, not a published value of Kim et al.: the "normal"
+    heel-element stiffness of running shoes in impact tests (Miller & Hamill
+    2009; the middle of target ``mh09.shoe.slopes``, softer / normal /
+    harder, read from the targets file), above the ~118 kN/m that the model
+    needs, with Kim et al.'s other values, to show an impact peak (the review
+    says its parameters were identified from measured heel strikes).
+    """
+    return float(scorecard.published("mh09.shoe.slopes", si=True)[1])
+
+
 #: Kim et al.'s k1 as printed (0.05 kN/m), and the same digits read in MN/m [N/m].
 KIM_K1_PRINTED = 50.0
 KIM_K1_UNIT_SLIP = 50.0e3
@@ -320,7 +321,7 @@ def _summary_from_curve(t, f, m, values, label="", stance_time=None, deceleratio
     mass, g, v0 = _bounce(m, values)
     end = first_bounce_end(t, f, mass, v0, g=g) if stance_time is None else len(t) - 1
     tw, fw = t[:end + 1], f[:end + 1]
-    impact = find_impact_peak(tw, fw)
+    impact = metrics.impact_peak(tw, fw, rule="simulated")
     active = metrics.active_peak(tw, fw, impact=impact)
     return GRFSummary(label=label, body_weight=mass * G, impact=impact, active=active,
                       stance_time=stance_time, touchdown_force=float(f[0]),
@@ -376,51 +377,6 @@ def run(m: MSDModel, label: str | None = None, *, t_end: float = T_END,
 # ---------------------------------------------------------------------------
 
 
-def with_gravity(m: MSDModel, gravity: bool = True, *, g: float = G) -> MSDModel:
-    """The model with weights acting (or not), everything else unchanged.
-
-    The catalogue declares Mizrahi & Susak's model without gravity (review
-    Table 1 read as ``W = 0``); the other reading of the garbled OCR cell is
-    ``W = [m1 g, m2 g]``.  The library's model options do not switch gravity,
-    so the variant is built here with :func:`dataclasses.replace`, adding a
-    parameter ``g`` when the model has none.
-
-    Parameters
-    ----------
-    m : runimpact.models.MSDModel
-        A model from the catalogue.
-    gravity : bool, optional
-        Whether the weights act.
-    g : float, optional
-        Gravitational acceleration [m/s^2], used when a parameter ``g`` is
-        added (an existing one keeps its value).
-
-    Returns
-    -------
-    runimpact.models.MSDModel
-        ``m`` itself when it already has the requested gravity.
-
-    Raises
-    ------
-    TypeError
-        If ``m`` is not an MSDModel.
-    ValueError
-        If ``g`` is not positive.
-    """
-    if not isinstance(m, MSDModel):
-        raise TypeError(f"m must be an MSDModel, got {type(m).__name__}")
-    g = _positive("g", g)
-    if bool(m.gravity) == bool(gravity):
-        return m
-    params = m.parameters
-    if gravity and "g" not in m.params:
-        params = params + (Parameter("g", g, "m/s^2", "gravitational acceleration", 0.0),)
-    what = "with gravity, W = [m_i g]" if gravity else "without gravity, W = 0"
-    return dataclasses.replace(
-        m, gravity=bool(gravity), parameters=params, title=f"{m.title} ({what})",
-        notes=m.notes + (f"Variant built by with_gravity(): {what}.",))
-
-
 @dataclass(frozen=True)
 class Reading:
     """One reading of Mizrahi & Susak's printed model.
@@ -453,7 +409,7 @@ def mizrahi_readings(subject: str = "A", *, t_end: float = T_END, dt: float = DT
     """Simulate the four readings of Mizrahi & Susak's model for one subject.
 
     Masses printed or swapped, times gravity off (the catalogue's
-    declaration) or on (:func:`with_gravity`).
+    declaration) or on (:func:`runimpact.models.with_gravity`).
 
     Parameters
     ----------
@@ -767,8 +723,7 @@ def static_compression(m: MSDModel, element: str = "k1") -> float:
     return _total_mass(m) * m.params.get("g", G) / k
 
 
-def kim_cases(k1_values: Sequence[float] = (KIM_K1_PRINTED, KIM_K1_UNIT_SLIP, KIM_K1_PLAUSIBLE),
-              *, t_end: float = T_END,
+def kim_cases(k1_values: Sequence[float] | None = None, *, t_end: float = T_END,
               dt: float = DT) -> list[tuple[float, SimulationResult, GRFSummary]]:
     """Simulate Kim et al.'s model with each ground stiffness k1.
 
@@ -776,7 +731,7 @@ def kim_cases(k1_values: Sequence[float] = (KIM_K1_PRINTED, KIM_K1_UNIT_SLIP, KI
     ----------
     k1_values : sequence of float, optional
         k1 [N/m]; default the printed 50 N/m, the same digits in MN/m
-        (50 kN/m) and :data:`KIM_K1_PLAUSIBLE`.
+        (50 kN/m) and :func:`kim_k1_plausible`.
     t_end, dt : float, optional
         Simulated time and output interval [s].
 
@@ -784,6 +739,8 @@ def kim_cases(k1_values: Sequence[float] = (KIM_K1_PRINTED, KIM_K1_UNIT_SLIP, KI
     -------
     list of (k1 [N/m], SimulationResult, GRFSummary)
     """
+    if k1_values is None:
+        k1_values = (KIM_K1_PRINTED, KIM_K1_UNIT_SLIP, kim_k1_plausible())
     out = []
     for k1 in k1_values:
         r, s = run(catalogue_model("kim", k1=float(k1)), f"k1 = {k1 / 1e3:g} kN/m",

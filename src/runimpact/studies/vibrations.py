@@ -46,7 +46,7 @@ Dominant frequency [Hz]
     hardly depends on the window.
 Impact frequency [Hz]
     ``1 / (4 t_p)``, ``t_p`` the time of the GRF impact peak
-    (:func:`runimpact.studies.liu_nigg.find_impact_peak`): the frequency of
+    (:func:`runimpact.metrics.impact_peak`, ``rule="simulated"``): the frequency of
     a half-sine force pulse that peaks at ``t_p``, a measure of how fast the
     shoe and the lower rigid mass load the soft tissue.
 
@@ -77,7 +77,6 @@ from .. import linear, metrics
 from ..catalogue import model as _model
 from ..constants import G
 from ..simulate import SimulationResult, simulate
-from .liu_nigg import find_impact_peak
 from ..checks import positive as _positive
 
 __all__ = [
@@ -547,7 +546,7 @@ def soft_tissue_vibration(shoe: str = "hard", *, window: float = WINDOW, t_end: 
     arel = r.acceleration("m2") - r.acceleration("m1")
     amp = metrics.vibration_amplitude(r.t, rel, before=window)
     fdom = dominant_frequency(r.t, arel, before=window, degree=0)
-    peak = find_impact_peak(r.t, r.grf)
+    peak = metrics.impact_peak(r.t, r.grf, rule="simulated")
     tp = float(peak.time) if peak is not None else math.nan
     return SoftTissueVibration(shoe=shoe, result=r, relative=rel, window=window, amplitude=amp,
                                dominant_frequency=fdom, impact_frequency=1.0 / (4.0 * tp),
