@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from runimpact import scorecard
+from runimpact import metrics, scorecard
 from runimpact.__main__ import main
 from runimpact.metrics import Peak
 from runimpact.scorecard import Entry, Outcome, Study, Target, compute, judge, reproduces
@@ -32,8 +32,12 @@ def entries():
 
 
 def _csv_ids():
-    with open(scorecard.find_targets(), newline="", encoding="utf-8") as fh:
-        return [row["id"] for row in csv.DictReader(fh)]
+    """Ids of the shared targets file, then of the project's own."""
+    ids = []
+    for path in (scorecard.find_targets(), scorecard.PROJECT_TARGETS):
+        with open(path, newline="", encoding="utf-8") as fh:
+            ids += [row["id"] for row in csv.DictReader(fh)]
+    return ids
 
 
 def _target(published, kind="number", unit="N", id="t.x"):
@@ -161,7 +165,7 @@ def test_reproduced_is_computed(monkeypatch):
     def fake_peak(result):
         return Peak(0.023, 1339.0 if result.model.values()["b"] == 1.38 else 1187.0, 230)
 
-    monkeypatch.setattr(liu_nigg, "impact_peak", fake_peak)
+    monkeypatch.setattr(liu_nigg, "fzi_peak", fake_peak)
     after = {e.id: e for e in compute(LN_IDS)}
     assert after["nl99.hard.impact_peak"].reproduced == 1339.0
     assert after["nl99.hard.impact_peak"].status == "reproduced"
@@ -280,10 +284,15 @@ def test_liu_nigg_conditions_change_the_named_parameters():
 
 def test_loading_rate_depends_on_grid():
     coarse = liu_nigg.simulate_ln("hard")
-    peak = liu_nigg.impact_peak(coarse)
+    peak = liu_nigg.fzi_peak(coarse)
     fine = liu_nigg.simulate_ln("hard", t_end=peak.time, dt=liu_nigg.DT / 10)
-    assert liu_nigg.max_loading_rate(fine, until=peak.time) > 1.2 * liu_nigg.max_loading_rate(coarse)
-    assert liu_nigg.loading_rate_20_80(coarse) < liu_nigg.max_loading_rate(coarse)
+
+    def rate(r):
+        return metrics.loading_rate_max(r.t, r.grf, until=peak.time)
+
+    assert rate(fine) > 1.2 * rate(coarse)
+    m = liu_nigg.result_metrics(coarse)
+    assert m.gzi_2080 < m.gzi_max
 
 
 def test_count_peaks_synthetic():
@@ -383,7 +392,8 @@ def test_find_targets(tmp_path, monkeypatch):
     monkeypatch.delenv(scorecard.TARGETS_ENV, raising=False)
     monkeypatch.chdir(deep)
     assert scorecard.find_targets() == f.resolve()
-    assert [t.id for t in scorecard.load_targets()] == ["x.y"]
+    assert [t.id for t in scorecard.load_targets(project=False)] == ["x.y"]
+    assert [t.id for t in scorecard.load_targets()][0] == "x.y"
     other = tmp_path / "other.csv"
     other.write_text(f.read_text(encoding="utf-8"), encoding="utf-8")
     monkeypatch.setenv(scorecard.TARGETS_ENV, str(other))
@@ -402,6 +412,29 @@ def test_find_targets_missing(tmp_path, monkeypatch):
     monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
     with pytest.raises(FileNotFoundError, match="--targets"):
         scorecard.find_targets()
+
+
+def test_project_targets(tmp_path):
+    shared = scorecard.load_targets(project=False)
+    both = scorecard.load_targets()
+    own = both[len(shared):]
+    assert both[:len(shared)] == shared and own
+    assert "akyy12.table1.totals" in {t.id for t in own}
+    assert not {t.id for t in own} & {t.id for t in shared}
+    # A project target is read like a shared one (one source for its published value).
+    assert len(scorecard.published("akyy12.table1.totals")) == 9
+    assert scorecard.planned_chapter(scorecard.target("akyy12.table1.totals")) == "allen"
+    # Ids are unique across the two files.
+    head = ",".join(scorecard.TARGET_COLUMNS)
+    dup = tmp_path / "own.csv"
+    dup.write_text(f"{head}\n{shared[0].id},s,w,q,1,N,number,\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="already in"):
+        scorecard.load_targets(project=dup)
+    extra = tmp_path / "extra.csv"
+    extra.write_text(f"{head}\nproj.x,s,w,q,1,N,number,\n", encoding="utf-8")
+    assert [t.id for t in scorecard.load_targets(project=extra)][-1] == "proj.x"
+    with pytest.raises(FileNotFoundError, match="project targets"):
+        scorecard.load_targets(project=tmp_path / "none.csv")
 
 
 def test_load_targets_rejects_bad_files(tmp_path):

@@ -2,7 +2,13 @@
 
 The targets file (``reproduction-targets.csv``, columns ``id, source, where,
 quantity, published, unit, kind, note``) lists every number, range and claim
-of the reproduced studies.  Study functions, decorated with
+of the reproduced studies.  It is shared, read-only material beside the
+repository.  Targets the project adds itself (published numbers the shared
+table does not list) live in the package's own targets file,
+``src/runimpact/targets.csv`` (:data:`PROJECT_TARGETS`), with the same
+columns; :func:`load_targets` reads both, shared rows first, and an id may
+appear only once across the two, so every published number still has one
+source.  Study functions, decorated with
 :func:`reproduces`, compute the library's value of one or more targets;
 :func:`compute` runs them **when the scorecard is made** (nothing reproduced
 is stored) and returns one :class:`Entry` per target.
@@ -40,7 +46,8 @@ when ``|r - p| <= max(rtol |p|, 0.5 10^-n)`` with ``rtol = 2 %``
 (:data:`DEFAULT_RTOL`) -- 2 % of the value, or the published precision
 (half a unit in the last printed digit) when that is coarser.  A study may
 state a wider ``rtol`` for a value read off a plot, and must say why in its
-note.  A list of values (``50/214/400``, ``44->55``) is reproduced when
+note; a study that checks printed arithmetic states ``rtol = 0`` (the
+printed precision alone).  A list of values (``50/214/400``, ``44->55``) is reproduced when
 every element is; a range (``1.6-2.3``) when both of its ends are (overlap
 alone is not enough; the note says whether the ranges overlap).
 
@@ -73,6 +80,7 @@ __all__ = [
     "DEFAULT_RTOL",
     "TARGETS_FILENAME",
     "TARGETS_ENV",
+    "PROJECT_TARGETS",
     "Target",
     "Outcome",
     "Entry",
@@ -82,6 +90,8 @@ __all__ = [
     "studies",
     "find_targets",
     "load_targets",
+    "target",
+    "published",
     "planned_chapter",
     "parse_published",
     "tolerance",
@@ -111,6 +121,8 @@ TARGETS_FILENAME = "reproduction-targets.csv"
 TARGETS_ENV = "RUNIMPACT_TARGETS"
 #: Columns the targets file must have.
 TARGET_COLUMNS = ("id", "source", "where", "quantity", "published", "unit", "kind", "note")
+#: The project's own targets file (same columns), read with the shared one.
+PROJECT_TARGETS = Path(__file__).resolve().with_name("targets.csv")
 #: Kinds of target.
 KINDS = ("number", "range", "claim", "curve")
 
@@ -185,46 +197,128 @@ def find_targets(path: str | os.PathLike | None = None) -> Path:
         f"repository; searched: {', '.join(dict.fromkeys(searched))}")
 
 
-def load_targets(path: str | os.PathLike | None = None) -> list[Target]:
-    """Read the targets file (located by :func:`find_targets`).
+def load_targets(path: str | os.PathLike | None = None, *,
+                 project: bool | str | os.PathLike = True) -> list[Target]:
+    """Read the targets file (located by :func:`find_targets`) and the project's.
 
     Parameters
     ----------
+    path : str or path-like, optional
+        Location of the (shared) targets file.
+    project : bool or path-like, optional
+        Also read the project's own targets file, :data:`PROJECT_TARGETS`
+        (default ``True``); a path reads that file instead; ``False`` reads
+        the shared file alone.
+
+    Returns
+    -------
+    list of Target
+        The rows in file order, the shared file's first.
+
+    Raises
+    ------
+    FileNotFoundError
+        If no file is found, or the project's file is missing.
+    ValueError
+        If a column is missing, an id is empty or repeated (within a file or
+        across the two files), or a kind is unknown.
+    """
+    files = [find_targets(path)]
+    if project is not False:
+        own = PROJECT_TARGETS if project is True else Path(project)
+        if not own.is_file():
+            raise FileNotFoundError(f"project targets file does not exist: {own}")
+        files.append(own)
+    rows = []
+    seen: dict[str, Path] = {}
+    for p in files:
+        with open(p, newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            missing = [c for c in TARGET_COLUMNS if c not in (reader.fieldnames or [])]
+            if missing:
+                raise ValueError(f"targets file {p} lacks column(s) {missing}")
+            for line, row in enumerate(reader, start=2):
+                t = Target(**{c: (row[c] or "").strip() for c in TARGET_COLUMNS})
+                if not t.id:
+                    raise ValueError(f"targets file {p}, line {line}: empty id")
+                if t.id in seen:
+                    where = "" if seen[t.id] == p else f" (already in {seen[t.id]})"
+                    raise ValueError(f"targets file {p}, line {line}: id {t.id!r} repeated{where}")
+                if t.kind not in KINDS:
+                    raise ValueError(f"targets file {p}, line {line}: kind {t.kind!r} of {t.id!r} "
+                                     f"is not one of {KINDS}")
+                seen[t.id] = p
+                rows.append(t)
+    return rows
+
+
+def target(target_id: str, path: str | os.PathLike | None = None) -> Target:
+    """The row of one target of the targets file (:func:`load_targets`).
+
+    Parameters
+    ----------
+    target_id : str
+        The target's ``id``, e.g. ``"nl99.hard.impact_peak"``.
     path : str or path-like, optional
         Location of the targets file.
 
     Returns
     -------
-    list of Target
-        The rows in file order.
+    Target
 
     Raises
     ------
-    FileNotFoundError
-        If no file is found.
-    ValueError
-        If a column is missing, an id is empty or repeated, or a kind is unknown.
+    KeyError
+        If the targets file has no such id.
     """
-    p = find_targets(path)
-    with open(p, newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
-        missing = [c for c in TARGET_COLUMNS if c not in (reader.fieldnames or [])]
-        if missing:
-            raise ValueError(f"targets file {p} lacks column(s) {missing}")
-        rows = []
-        seen = set()
-        for line, row in enumerate(reader, start=2):
-            t = Target(**{c: (row[c] or "").strip() for c in TARGET_COLUMNS})
-            if not t.id:
-                raise ValueError(f"targets file {p}, line {line}: empty id")
-            if t.id in seen:
-                raise ValueError(f"targets file {p}, line {line}: id {t.id!r} repeated")
-            if t.kind not in KINDS:
-                raise ValueError(f"targets file {p}, line {line}: kind {t.kind!r} of {t.id!r} "
-                                 f"is not one of {KINDS}")
-            seen.add(t.id)
-            rows.append(t)
-    return rows
+    for t in load_targets(path):
+        if t.id == target_id:
+            return t
+    raise KeyError(f"target_id {target_id!r} is not in the targets file {find_targets(path)}")
+
+
+#: Conversions of the targets file's units to SI: unit -> (SI unit, factor).
+_TO_SI = {"N/ms": ("N/s", 1e3), "kN/s": ("N/s", 1e3), "kN/m": ("N/m", 1e3), "mm": ("m", 1e-3),
+          "cm": ("m", 1e-2)}
+
+
+def published(target_id: str, *, si: bool = False, path: str | os.PathLike | None = None):
+    """The published value of one target, read from the targets file.
+
+    The one way a chapter or study gets a published number: the value is
+    never typed a second time.
+
+    Parameters
+    ----------
+    target_id : str
+        The target's ``id``.
+    si : bool, optional
+        Convert from the unit of the targets file to SI (N/ms and kN/s to
+        N/s, kN/m to N/m, mm and cm to m).  Units that are already SI or
+        dimensionless ratios (N, BW, g, deg, ...) are returned unchanged.
+    path : str or path-like, optional
+        Location of the targets file.
+
+    Returns
+    -------
+    float, list of float, tuple (low, high), bool or None
+        As :func:`parse_published`.
+
+    Raises
+    ------
+    KeyError
+        If the targets file has no such id.
+    """
+    t = target(target_id, path)
+    value = parse_published(t)
+    if not si or t.unit not in _TO_SI or isinstance(value, bool) or value is None:
+        return value
+    factor = _TO_SI[t.unit][1]
+    if isinstance(value, tuple):
+        return tuple(factor * v for v in value)
+    if isinstance(value, list):
+        return [factor * v for v in value]
+    return factor * value
 
 
 #: Planned chapter by source (prefix of the ``source`` column).

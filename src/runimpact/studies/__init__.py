@@ -19,12 +19,15 @@ Modules
 :mod:`~runimpact.studies.one_body`
     The review's claim that one-body models give one GRF peak and
     multi-body models two.
+:mod:`~runimpact.studies.pin_linked`
+    Table 1 of Allen, King & Yeadon (2012): its totals recomputed from its
+    printed components, decimal points restored by a stated rule.
 
 Other modules of the package (e.g. :mod:`~runimpact.studies.stiffness`,
 the one-body chapter's computations) are imported where used; only the
 modules above register scorecard studies.
 """
 
-from . import five_body, liu_nigg, one_body, shoes
+from . import five_body, liu_nigg, one_body, pin_linked, shoes
 
-__all__ = ["five_body", "liu_nigg", "one_body", "shoes"]
+__all__ = ["five_body", "liu_nigg", "one_body", "pin_linked", "shoes"]
