@@ -96,7 +96,7 @@ sphinx:
       - sphinxcontrib.bibtex
     # Everything the pages load comes from _static (book/_static/vendor/ is
     # filled from node_modules by scripts/build-book); nothing from a CDN.
-    html_static_path: [book/_static, src/runimpact/_static]
+    html_static_path: [book/_static, src/runimpact/book/_static]
     html_js_files:
       - runimpact-explorer.js
     mathjax_path: vendor/mathjax/tex-chtml.js

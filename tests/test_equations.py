@@ -25,7 +25,7 @@ import sympy as sm
 from sympy.physics import mechanics as me
 
 import runimpact as ri
-from runimpact import errata as er
+from runimpact.book import errata as er
 from runimpact.models import MSDModel
 
 

@@ -371,7 +371,7 @@ def test_mcmahon_vertical_stiffness_of_a_half_sine_equals_the_closed_form():
 
 def test_com_displacement_follows_the_library_convention():
     """Downward positive, as the models: the closed-form 1-D hopping stance."""
-    from runimpact.studies import stiffness as st
+    from runimpact.studies import one_body_models as st
 
     mass, k, v0 = 70.0, 20e3, 0.8
     t = np.linspace(0.0, st.hopping_contact_time(mass, k, v0), 4001)

@@ -1,8 +1,8 @@
-"""Tests of runimpact.report."""
+"""Tests of runimpact.book.report."""
 
 import pytest
 
-from runimpact.report import markdown_table
+from runimpact.book.report import markdown_table
 
 
 def test_markdown_table_layout_and_escaping():

@@ -1,4 +1,4 @@
-"""Tests of the reproduction scorecard (runimpact.scorecard, runimpact.__main__, studies)."""
+"""Tests of the reproduction scorecard (runimpact.book.scorecard, runimpact.__main__, studies)."""
 
 from __future__ import annotations
 
@@ -9,11 +9,12 @@ import sys
 
 import pytest
 
-from runimpact import metrics, scorecard
+from runimpact import metrics
+from runimpact.book import scorecard
 from runimpact.__main__ import main
 from runimpact.metrics import Peak
-from runimpact.scorecard import Entry, Outcome, Study, Target, compute, judge, reproduces
-from runimpact.studies import liu_nigg, one_body
+from runimpact.book.scorecard import Entry, Outcome, Study, Target, compute, judge, reproduces
+from runimpact.studies import liu_nigg, one_body_models
 
 LN_IDS = ("nl99.hard.impact_peak", "nl99.soft.impact_peak", "nl99.hard.loading_rate",
           "nl99.soft.loading_rate", "ln00.hard.impact_peak", "nl99.hard1.impact_peak",
@@ -300,10 +301,10 @@ def test_count_peaks_synthetic():
 
     t = np.linspace(0.0, 0.25, 2501)
     half_sine = 1500.0 * np.sin(np.pi * t / 0.25)
-    c = one_body.count_peaks(t, half_sine)
+    c = one_body_models.count_peaks(t, half_sine)
     assert c.single and not c.impact_and_active
     two = half_sine + 600.0 * np.exp(-((t - 0.02) / 0.006) ** 2)
-    c = one_body.count_peaks(t, two)
+    c = one_body_models.count_peaks(t, two)
     assert c.n == 2 and c.impact_and_active and not c.single
 
 

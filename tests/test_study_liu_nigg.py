@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from runimpact import metrics, scorecard
+from runimpact import metrics
+from runimpact.book import scorecard
 from runimpact.constants import G
 from runimpact.models import PreloadedMSDModel
 from runimpact.studies import liu_nigg as ln

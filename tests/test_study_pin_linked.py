@@ -6,7 +6,7 @@ import re
 
 import pytest
 
-from runimpact import scorecard
+from runimpact.book import scorecard
 from runimpact.studies import pin_linked as pl
 
 

@@ -23,7 +23,7 @@ import math
 import numpy as np
 import pytest
 
-from runimpact import scorecard
+from runimpact.book import scorecard
 from runimpact.models import mass_on_contact
 from runimpact.contact import LinearContact, LiuNiggContact
 from runimpact.studies import shoes as sh

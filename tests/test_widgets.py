@@ -1,4 +1,4 @@
-"""Unit tests of runimpact.widgets (the static-HTML explorer)."""
+"""Unit tests of runimpact.book.widgets (the static-HTML explorer)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import re
 import numpy as np
 import pytest
 
-from runimpact import widgets
-from runimpact.widgets import WIDGET_VIEW_MIME, decimate_indices, explorer
+from runimpact.book import widgets
+from runimpact.book.widgets import WIDGET_VIEW_MIME, decimate_indices, explorer
 
 T = np.linspace(0.0, 0.25, 2001)  # s
 
@@ -325,7 +325,7 @@ def test_log_x_axis_ticks_at_decades_and_positive_x():
 
     import numpy as _np
 
-    from runimpact import widgets as _w
+    from runimpact.book import widgets as _w
 
     def compute(k):
         f = _np.logspace(0, 2, 50)          # 1-100 Hz

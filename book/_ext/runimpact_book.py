@@ -31,7 +31,7 @@ Widget JavaScript only where it is used
 ---------------------------------------
 myst-nb adds RequireJS, the ipywidgets HTML manager (3.6 MB) and the
 notebook's whole widget state to every page whose notebook has widget state.
-The explorers of :mod:`runimpact.widgets` also create a live ipywidgets
+The explorers of :mod:`runimpact.book.widgets` also create a live ipywidgets
 view, but the book renders their ``text/html`` instead, so on most pages
 that JavaScript and state would be dead weight.  The
 extension drops them (at ``html-page-context``, before myst-nb adds them)

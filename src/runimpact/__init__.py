@@ -16,7 +16,7 @@ Modules: :mod:`~runimpact.models` (declaration and derivation),
 :mod:`~runimpact.integrate` (the fast core), :mod:`~runimpact.simulate`,
 :mod:`~runimpact.linear` (modes, frequency response), :mod:`~runimpact.fit`,
 :mod:`~runimpact.metrics`, :mod:`~runimpact.data` (RBDS), 
-:mod:`~runimpact.scorecard`, :mod:`~runimpact.widgets`, :mod:`~runimpact.report`.
+:mod:`~runimpact.book.scorecard`, :mod:`~runimpact.book.widgets`, :mod:`~runimpact.book.report`.
 
 Units are SI throughout.  Vertical displacements are positive downward,
 zero at touchdown; the ground reaction force is positive upward.

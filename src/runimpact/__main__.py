@@ -34,7 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _scorecard(args) -> int:
-    from . import scorecard
+    from .book import scorecard
 
     ids = None
     if args.ids:

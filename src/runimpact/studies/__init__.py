@@ -1,33 +1,40 @@
-"""Studies that reproduce published numbers, registered for the scorecard.
+"""The book's chapter studies: one module a chapter, named after it.
 
-Each module holds small, reusable functions (used by the book's chapters)
-and, decorated with :func:`runimpact.scorecard.reproduces`, the study
-functions that compute the targets of the reproduction scorecard.
-Importing this package registers every study.
+Each module orchestrates one chapter's study on the library (it imports no
+other chapter module) and, decorated with
+:func:`runimpact.book.scorecard.reproduces`, holds the study functions that
+compute the chapter's targets of the reproduction scorecard.  Importing this
+package registers every study.
 
-Modules
--------
-:mod:`~runimpact.studies.liu_nigg`
+Modules (chapter file in ``book/``)
+-----------------------------------
+:mod:`~runimpact.studies.one_body_models` (``one-body-models``)
+    Hopping and spring-mass running: closed forms, periodic gaits, stiffness
+    estimators on simulated and measured runners; the review's claim that
+    one-body models give one GRF peak and multi-body models two.
+:mod:`~runimpact.studies.two_three_body` (``two-three-body``)
+    The two- and three-body models: printed inconsistencies, the first
+    two-peak model.
+:mod:`~runimpact.studies.liu_nigg` (``liu-nigg``)
     The four-body Liu & Nigg model as published (Nigg & Liu 1999; Liu &
     Nigg 2000): impact peaks and loading rates.
-:mod:`~runimpact.studies.five_body`
+:mod:`~runimpact.studies.liu_nigg_validation` (``liu-nigg-validation``)
+    The Liu--Nigg model fitted to a measured runner; errors on held-out steps.
+:mod:`~runimpact.studies.five_body` (``five-body``)
     The five-body models (Ly et al., Klute & Berge) and the review's claim
     that a passive model's GRF depends strongly on footwear.
-:mod:`~runimpact.studies.shoes`
+:mod:`~runimpact.studies.vibrations` (``vibrations``)
+    Modes and transmissibility; soft-tissue vibration in running.
+:mod:`~runimpact.studies.shoes` (``shoes``)
     Pendulum impact tests of the shoe laws (Wright et al.; Liu & Nigg) and
-    Miller & Hamill's heel slopes (``not-yet``: their inputs are unpublished).
-:mod:`~runimpact.studies.one_body`
-    The review's claim that one-body models give one GRF peak and
-    multi-body models two.
-:mod:`~runimpact.studies.pin_linked`
-    Table 1 of Allen, King & Yeadon (2012): its totals recomputed from its
-    printed components, decimal points restored by a stated rule.
-
-Other modules of the package (e.g. :mod:`~runimpact.studies.stiffness`,
-the one-body chapter's computations) are imported where used; only the
-modules above register scorecard studies.
+    Miller & Hamill's heel slopes.
+:mod:`~runimpact.studies.pin_linked` (``pin-linked``)
+    Allen, King & Yeadon (2012): Table 1's arithmetic; the compliance a
+    pin-linked model needs.
 """
 
-from . import five_body, liu_nigg, one_body, pin_linked, shoes
+from . import (five_body, liu_nigg, liu_nigg_validation, one_body_models, pin_linked, shoes,
+               two_three_body, vibrations)
 
-__all__ = ["five_body", "liu_nigg", "one_body", "pin_linked", "shoes"]
+__all__ = ["five_body", "liu_nigg", "liu_nigg_validation", "one_body_models", "pin_linked",
+           "shoes", "two_three_body", "vibrations"]

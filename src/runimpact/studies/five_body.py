@@ -84,7 +84,7 @@ from ..catalogue import model as _model
 from ..contact import KluteBergeContact
 from ..metrics import ImpactMetrics
 from ..models import MSDModel, rigid_link
-from ..scorecard import Outcome, reproduces
+from ..book.scorecard import Outcome, reproduces
 from ..simulate import SimulationError, SimulationResult, simulate, sweep
 from ..checks import finite as _finite, positive as _positive
 

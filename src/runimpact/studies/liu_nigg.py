@@ -62,7 +62,7 @@ Maximal vertical displacement of the upper rigid mass, ``d_z`` [m]
     250 ms).  The value within the first 100 ms (``dz_100``) is reported too.
 
 Published values
-    Read from the targets file through :func:`runimpact.scorecard.published`
+    Read from the targets file through :func:`runimpact.book.scorecard.published`
     (:func:`published_fzi`, :func:`published_gzi`, :func:`published_ranges`),
     never typed here.
 
@@ -93,11 +93,12 @@ import numpy as np
 from scipy import integrate as _integrate
 from scipy import optimize
 
-from .. import metrics, scorecard
+from .. import metrics
+from ..book import scorecard
 from ..catalogue import LN_SHOES, model
 from ..constants import G
 from ..models import with_preload
-from ..scorecard import DEFAULT_RTOL, Outcome, reproduces
+from ..book.scorecard import DEFAULT_RTOL, Outcome, reproduces
 from ..simulate import SimulationResult, compiled, simulate, sweep
 from ..checks import positive as _positive
 
@@ -188,7 +189,7 @@ def published_fzi() -> dict[str, float]:
     """Published impact peaks Fzi [N] by condition (targets ``nl99.<condition>.impact_peak``).
 
     Nigg & Liu (1999) Results and Fig 2b caption, read from the targets file
-    (:func:`runimpact.scorecard.published`).
+    (:func:`runimpact.book.scorecard.published`).
 
     Returns
     -------
@@ -1500,7 +1501,7 @@ def published_conditions() -> Mapping[str, Outcome]:
     Returns
     -------
     dict
-        Target id -> :class:`runimpact.scorecard.Outcome`.
+        Target id -> :class:`runimpact.book.scorecard.Outcome`.
     """
     runs = {c: simulate_ln(c) for c in CONDITIONS}
     peaks = {c: fzi_peak(r) for c, r in runs.items()}
@@ -1551,7 +1552,7 @@ def sweep_ranges() -> Mapping[str, Outcome]:
     Returns
     -------
     dict
-        Target id -> :class:`runimpact.scorecard.Outcome`.
+        Target id -> :class:`runimpact.book.scorecard.Outcome`.
     """
     sw = coupling_sweeps()
     rng = {name: (min(sw[1].range(name)[0], sw[2].range(name)[0]),
@@ -1587,7 +1588,7 @@ def published_claims() -> Mapping[str, Outcome]:
     Returns
     -------
     dict
-        Target id -> :class:`runimpact.scorecard.Outcome` (boolean values).
+        Target id -> :class:`runimpact.book.scorecard.Outcome` (boolean values).
     """
     out = {}
     e = fzi_elasticities()
@@ -1647,7 +1648,7 @@ def ln_incorrect() -> Mapping[str, Outcome]:
     Returns
     -------
     dict
-        Target id -> :class:`runimpact.scorecard.Outcome` (boolean value).
+        Target id -> :class:`runimpact.book.scorecard.Outcome` (boolean value).
     """
     rows = integrator_check(methods=("Radau",))
     lib = {r["condition"]: r["fzi_lib"] for r in rows}

@@ -31,7 +31,7 @@ way -- as printed, or with a point after any of its digits (``274`` -> 274,
 2.74 or 27.4); cells printed with a point are read as printed.  A row's
 placement is accepted when its recomputed score equals the printed total
 to the printed precision (half a unit in the total's last digit, the
-scorecard's rule with ``rtol = 0``: :func:`runimpact.scorecard.tolerance`).
+scorecard's rule with ``rtol = 0``: :func:`runimpact.book.scorecard.tolerance`).
 The placement is *unique* when exactly one of all the combinations of a
 row is accepted.  :class:`RestoredRow` keeps the evidence: the number of
 placements tried and every accepted one.
@@ -67,7 +67,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping
 
-from ..scorecard import Outcome, published, reproduces, target, tolerance
+from ..book.scorecard import Outcome, published, reproduces, target, tolerance
 
 __all__ = ["PAPER_FILENAME", "TOTALS_ID", "OBJECTIVE_ID", "PHASES", "CONDITIONS", "COMPONENTS",
            "ALTERNATIVE_SCORES", "PrintedRow", "RestoredRow", "RestoredTable", "MisreadingCheck",
@@ -140,7 +140,7 @@ def _search_roots() -> tuple[Path, ...]:
 def find_paper(path: str | os.PathLike | None = None) -> Path:
     """Locate the text of Allen, King & Yeadon (2012).
 
-    Like :func:`runimpact.scorecard.find_targets`: ``path`` if given, else
+    Like :func:`runimpact.book.scorecard.find_targets`: ``path`` if given, else
     ``../shared/seeds/`` + :data:`PAPER_FILENAME` relative to the current
     directory or any of its parents, else relative to the repository root
     of this package or any of its parents.

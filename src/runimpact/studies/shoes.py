@@ -103,9 +103,9 @@ from ..contact import (WRIGHT_PENDULUM, AndersonPandyContact, ContactLaw, HuntCr
                        KluteBergeContact, LinearContact, LiuNiggContact, WrightContact,
                        linearised_stiffness, secant_stiffness, wright_area_factor)
 from ..fit import FitResult, fit_grf
-from .. import scorecard
+from ..book import scorecard
 from ..models import MSDModel, mass_on_contact
-from ..scorecard import Outcome, reproduces
+from ..book.scorecard import Outcome, reproduces
 from ..simulate import simulate, sweep
 
 __all__ = [
@@ -905,7 +905,7 @@ def mh_slopes() -> dict[str, float]:
 
     Miller & Hamill (2009, section 2.6), softer / normal / harder: target
     ``mh09.shoe.slopes`` read from the targets file
-    (:func:`runimpact.scorecard.published`, printed in kN/m).
+    (:func:`runimpact.book.scorecard.published`, printed in kN/m).
 
     Returns
     -------

@@ -101,7 +101,7 @@ from scipy import optimize
 from .. import linear, metrics
 from ..catalogue import model as catalogue_model
 from ..constants import G
-from .. import scorecard
+from ..book import scorecard
 from ..models import MSDModel, with_gravity
 from ..simulate import SimulationResult, simulate, sweep
 from ..checks import nonnegative as _nonnegative, positive as _positive

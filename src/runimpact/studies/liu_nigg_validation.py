@@ -61,7 +61,7 @@ Reference fits
 --------------
 A full set of fits (every free set on every split, three seeds each) takes
 a minute or two; :func:`write_reference_fits` stores their parameters and
-errors in ``ln_validation_fits.json`` next to this module (a few kB),
+errors in ``liu_nigg_validation_fits.json`` next to this module (a few kB),
 together with the runner they were fitted to (subject, speed, mass, number
 of steps, mean contact time; :func:`runner_identity`).  The stored file
 holds RBDS008 at 3.5 m/s, the chapter's runner.  The chapter re-evaluates
@@ -69,7 +69,7 @@ stored parameters (:func:`reference`, one simulation each; it refuses a
 runner other than the file's) and re-runs the main fit to check that it
 reproduces the stored one.  Regenerate the file after changing the model,
 the data processing or :data:`FIT_SETTINGS`:
-``python -m runimpact.studies.ln_validation [SUBJECT SPEED]`` (default: the
+``python -m runimpact.studies.liu_nigg_validation [SUBJECT SPEED]`` (default: the
 runner the file records).
 
 References
@@ -146,7 +146,7 @@ FIT_SETTINGS = {"popsize": 12, "maxiter": 300, "tol": 1e-3, "seed": 0, "target":
 
 #: Stored reference fits (:func:`write_reference_fits`, :func:`reference_fits`);
 #: the file records the runner they belong to (RBDS008 at 3.5 m/s).
-REFERENCE_FILE = Path(__file__).with_name("ln_validation_fits.json")
+REFERENCE_FILE = Path(__file__).with_name("liu_nigg_validation_fits.json")
 
 #: Free parameter sets: name -> (description, {free parameter: (low, high)} in SI units).
 #: ``v0``, ``v_low``, ``v_up`` [m/s]; ``a`` [N/m^b]; ``c`` [N s/m^(d+1)]; ``k*`` [N/m];
@@ -317,7 +317,7 @@ def _load_runner(folder: str, sid: str, speed: float, stamp) -> Runner:
 
 def _check_runner(runner, name: str = "runner") -> "Runner":
     if not isinstance(runner, Runner):
-        raise TypeError(f"{name} must be a Runner (runimpact.studies.ln_validation.runner(subject, "
+        raise TypeError(f"{name} must be a Runner (runimpact.studies.liu_nigg_validation.runner(subject, "
                         f"speed, path=...)); there is no default runner; got {runner!r}")
     return runner
 
@@ -347,7 +347,7 @@ def _body_mass(runner) -> float:
     elif isinstance(runner, (int, float, np.integer, np.floating)) and not isinstance(runner, bool):
         mass = float(runner)
     else:
-        raise TypeError(f"runner must be a Runner (runimpact.studies.ln_validation.runner(...)) or a "
+        raise TypeError(f"runner must be a Runner (runimpact.studies.liu_nigg_validation.runner(...)) or a "
                         f"body mass in kg; there is no default runner; got {runner!r}")
     if not (math.isfinite(mass) and mass > 0):
         raise ValueError(f"the runner's mass must be a positive number of kg, got {mass!r}")
@@ -918,7 +918,7 @@ def reference_fits(path: str | Path = REFERENCE_FILE, *, runner: Runner | None =
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"no reference fits at {str(p)!r}: run "
-                                f"runimpact.studies.ln_validation.write_reference_fits(runner)")
+                                f"runimpact.studies.liu_nigg_validation.write_reference_fits(runner)")
     stored = json.loads(p.read_text(encoding="utf-8"))
     if runner is not None:
         check_stored_runner(runner, stored, p)
@@ -1091,7 +1091,7 @@ class ValidationExplorer:
 
 
 def _main(argv) -> int:
-    """``python -m runimpact.studies.ln_validation [SUBJECT SPEED]``: regenerate the stored fits."""
+    """``python -m runimpact.studies.liu_nigg_validation [SUBJECT SPEED]``: regenerate the stored fits."""
     if len(argv) == 2:
         subject, speed = argv[0], float(argv[1])
     elif not argv:
@@ -1101,7 +1101,7 @@ def _main(argv) -> int:
             return 2
         subject, speed = rec["subject"], rec["speed"]
     else:
-        print("usage: python -m runimpact.studies.ln_validation [SUBJECT SPEED]")
+        print("usage: python -m runimpact.studies.liu_nigg_validation [SUBJECT SPEED]")
         return 2
     print(write_reference_fits(runner(subject, speed)))
     return 0

@@ -1,4 +1,4 @@
-"""Tests of runimpact.studies.stiffness against answers known independently.
+"""Tests of runimpact.studies.one_body_models against answers known independently.
 
 Known answers:
 - hopping closed forms: the contact time is the root of the closed-form
@@ -30,7 +30,7 @@ from scipy import integrate, optimize
 import runimpact as ri
 from runimpact import metrics
 from runimpact.constants import G
-from runimpact.studies import stiffness as st
+from runimpact.studies import one_body_models as st
 
 
 def _slip_compiles() -> str | None:

@@ -506,7 +506,7 @@ def printed(name: str) -> PrintedModel:
 @functools.lru_cache(maxsize=None)
 def _equations(name: str):
     """Derived equations of a catalogue model with its default options (cached)."""
-    from .catalogue import model
+    from ..catalogue import model
     return model(name).equations()
 
 
@@ -611,7 +611,7 @@ def _slip_reduces_to_eq3(m) -> bool:
 
 
 def _text_errata() -> list[Erratum]:
-    from .catalogue import model
+    from ..catalogue import model
     out = []
 
     # --- one-body ---------------------------------------------------------
@@ -702,7 +702,7 @@ def _text_errata() -> list[Erratum]:
         f"m2 (lower wobbling) = {lp['m2']:g} kg, m3 (upper rigid) = {lp['m3']:g} kg", "erratum",
         "Nigg & Liu 1999 swap the middle two masses in the text; Liu & Nigg 2000 and the review's "
         "Table 2 give m2 = 6.00 and m3 = 12.58 kg (models.md, checked against Liu & Nigg 2000)."))
-    from .models import Damper
+    from ..models import Damper
     n_dampers = sum(isinstance(e, Damper) for e in ln.elements)
     out.append(Erratum(
         "liu-nigg", "text (section 2.2)", None, None, "'four masses, five springs, and four dampers'",

@@ -151,7 +151,7 @@ class Target:
 
 def _repo_root() -> Path:
     """The directory holding ``src/runimpact`` (the repository, in a checkout)."""
-    return Path(__file__).resolve().parents[2]
+    return Path(__file__).resolve().parents[3]
 
 
 def find_targets(path: str | os.PathLike | None = None) -> Path:

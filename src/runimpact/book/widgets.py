@@ -20,7 +20,7 @@ result as compact JSON.  The returned :class:`Explorer` has a
     control, an inline SVG line plot (axes, tick labels, legend) and a
     metrics table.  The SVG and the table are first drawn in Python for the
     default parameters, so the block is never blank; the small vanilla
-    JavaScript file ``runimpact/_static/runimpact-explorer.js`` then enables the
+    JavaScript file ``runimpact/book/_static/runimpact-explorer.js`` then enables the
     sliders and redraws the plot and the table from the grid on every
     ``input`` event.  No kernel and no network are needed.
 ``application/vnd.jupyter.widget-view+json``

@@ -1,4 +1,4 @@
-"""Tests of runimpact.studies.ln_validation (the LN validation chapter's computations).
+"""Tests of runimpact.studies.liu_nigg_validation (the LN validation chapter's computations).
 
 Known answers:
 - the scaled LN model keeps LN's mass proportions and sums to the runner's mass;
@@ -32,7 +32,7 @@ import pytest
 import runimpact as ri
 from runimpact import data, fit
 from runimpact.constants import G
-from runimpact.studies import ln_validation as lv
+from runimpact.studies import liu_nigg_validation as lv
 
 
 def _have_rbds(*names) -> bool:
