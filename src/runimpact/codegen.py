@@ -411,18 +411,11 @@ def unevaluated(expr):
 class _MMPrinter(_NumbaPrinter):
     """The Numba printer, plus :class:`FMax`/:class:`FMin` (NaN-propagating)."""
 
-    def _nested(self, name, expr):
-        args = [self._print(a) for a in expr.args]
-        out = args[0]
-        for a in args[1:]:
-            out = f"{name}({out}, {a})"
-        return out
-
     def _print_FMax(self, expr):
-        return self._nested("_mm_fmax", expr)
+        return self._fold("_mm_fmax", expr)
 
     def _print_FMin(self, expr):
-        return self._nested("_mm_fmin", expr)
+        return self._fold("_mm_fmin", expr)
 
 
 def _mm_lines(printer, targets, exprs, indent="    "):

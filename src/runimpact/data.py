@@ -427,7 +427,13 @@ def forces_file(subject, speed, *, path=None) -> Path:
     DataNotFoundError
         If the directory or the file does not exist.
     """
-    return _file(f"{_subject_id(subject)}runT{_speed_code(speed)}forces.txt", path).resolve()
+    return _run_file(subject, speed, "forces", path)[2].resolve()
+
+
+def _run_file(subject, speed, kind: str, path) -> tuple[str, str, Path]:
+    """Identifier, speed code and file ``RBDSxxxrunTyy<kind>.txt`` of a running trial."""
+    sid, code = _subject_id(subject), _speed_code(speed)
+    return sid, code, _file(f"{sid}runT{code}{kind}.txt", path)
 
 
 def load_forces(subject, speed, *, path=None) -> ForceTrial:
@@ -435,12 +441,8 @@ def load_forces(subject, speed, *, path=None) -> ForceTrial:
 
     Parameters
     ----------
-    subject : str or int
-        ``"RBDS008"``, ``"008"`` or ``8``.
-    speed : float
-        Treadmill speed, v [m/s]: 2.5, 3.5 or 4.5.
-    path : str, path-like or None, optional
-        Data directory (see :func:`data_dir`).
+    subject, speed, path
+        As in :func:`forces_file`.
 
     Returns
     -------
@@ -771,21 +773,15 @@ def load_markers(subject, speed, *, path=None) -> MarkerTrial:
 
     Parameters
     ----------
-    subject : str or int
-        ``"RBDS008"``, ``"008"`` or ``8``.
-    speed : float
-        Treadmill speed, v [m/s]: 2.5, 3.5 or 4.5.
-    path : str, path-like or None, optional
-        Data directory (see :func:`data_dir`).
+    subject, speed, path
+        As in :func:`forces_file`.
 
     Returns
     -------
     MarkerTrial
         Time [s] at 150 Hz and positions [m].
     """
-    sid = _subject_id(subject)
-    code = _speed_code(speed)
-    p = _file(f"{sid}runT{code}markers.txt", path)
+    sid, code, p = _run_file(subject, speed, "markers", path)
     return _read_markers(p, sid, f"runT{code}")
 
 
@@ -794,10 +790,8 @@ def load_static(subject, *, path=None) -> MarkerTrial:
 
     Parameters
     ----------
-    subject : str or int
-        ``"RBDS008"``, ``"008"`` or ``8``.
-    path : str, path-like or None, optional
-        Data directory.
+    subject, path
+        As in :func:`subject_info`.
 
     Returns
     -------

@@ -615,15 +615,11 @@ def element_force_response(model: MSDModel, f, element: str, *, input: str) -> n
 
     Parameters
     ----------
-    model : runimpact.models.MSDModel
-        The model, with every parameter set.
-    f : float or array_like, shape (m,)
-        Excitation frequencies, f [Hz], >= 0.
+    model, f, input
+        As in :func:`frequency_response`.
     element : str
         A spring (its stiffness name, ``"k1"``), a damper (``"c1"``) or a
         linear contact (its force name, ``"F_g"``).
-    input : str
-        The body whose displacement is prescribed, or ``"ground"``.
 
     Returns
     -------

@@ -1197,6 +1197,20 @@ def com_displacement(
     return COMTrajectory(y=v0 * tau + dy, v=v0 + dv, v0=v0)
 
 
+def _com_drop(t, f, mass, *, v0, flight_time, g) -> tuple[COMTrajectory, float, str]:
+    """:func:`com_displacement`, its largest downward displacement dy [m] (> 0, else raise)
+    and how v0 was found (``"given"``, ``"step"`` or ``"symmetric"``)."""
+    traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
+    dy = float(np.max(traj.y))
+    how = "given" if v0 is not None else ("step" if flight_time is not None else "symmetric")
+    if dy <= 0.0:
+        raise ValueError(
+            f"f gives no downward centre-of-mass displacement (largest dy = {dy:.3g} m) with "
+            f"v0 = {traj.v0:.3g} m/s ({how}): no McMahon stiffness; check v0, flight_time "
+            f"and mass")
+    return traj, dy, how
+
+
 def vertical_stiffness_mcmahon(
     t, f, mass: float, *, v0: float | None = None, flight_time: float | None = None, g: float = G
 ) -> float:
@@ -1236,10 +1250,7 @@ def vertical_stiffness_mcmahon(
         Vertical stiffness, k_vert [N/m].
     """
     t, f = _grf(t, f)
-    traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
-    dy = float(np.max(traj.y))
-    if dy <= 0.0:
-        raise ValueError("f gives no downward centre-of-mass displacement (check v0, mass)")
+    _, dy, _ = _com_drop(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     return float(np.max(f)) / dy
 
 
@@ -1318,16 +1329,10 @@ def leg_stiffness_mcmahon(
         Forward running speed, v [m/s].
     leg_length : float
         Leg length, L0 [m] (e.g. greater-trochanter height standing).
-    v0 : float or None, optional
-        Vertical touchdown velocity, v0 [m/s], positive downward
-        (positive when landing).
-    flight_time : float or None, optional
-        Flight time after the stance, t_f [s], to estimate v0 from the step
-        condition (see :func:`com_displacement`).
+    v0, flight_time, g : float or None, optional
+        As in :func:`vertical_stiffness_mcmahon`.
     contact_time : float or None, optional
         Contact time, t_c [s]; default ``t[-1] - t[0]``.
-    g : float, optional
-        Gravitational acceleration, g [m/s^2].
 
     Returns
     -------
@@ -1335,10 +1340,7 @@ def leg_stiffness_mcmahon(
         Leg stiffness, k_leg [N/m].
     """
     t, f = _grf(t, f)
-    traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
-    dy = float(np.max(traj.y))
-    if dy <= 0.0:
-        raise ValueError("f gives no downward centre-of-mass displacement (check v0, mass)")
+    _, dy, _ = _com_drop(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     tc = float(t[-1] - t[0]) if contact_time is None else _positive("contact_time", contact_time)
     dL = leg_compression(dy, speed, tc, leg_length)
     return float(np.max(f)) / dL
@@ -1607,14 +1609,7 @@ def stance_metrics(
             f"(max f = {float(np.max(f)):.4g} N), so the stance has no effective contact time "
             f"and no stiffness; check the mass [kg] and the force [N]")
     k_cav = vertical_stiffness_cavagna(mass, 2.0 * t_ce)
-    traj = com_displacement(t, f, mass, v0=v0, flight_time=flight_time, g=g)
-    v0_method = "given" if v0 is not None else ("step" if flight_time is not None else "symmetric")
-    dy = float(np.max(traj.y))
-    if dy <= 0.0:
-        raise ValueError(
-            f"f gives no downward centre-of-mass displacement (largest dy = {dy:.3g} m) with "
-            f"v0 = {traj.v0:.3g} m/s ({v0_method}): no McMahon stiffness; check v0, flight_time "
-            f"and mass")
+    traj, dy, v0_method = _com_drop(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     k_mc = float(np.max(f)) / dy
     tc = float(t[-1] - t[0])
     dL = k_leg = None

@@ -50,6 +50,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import sympy as sm
 
+from .checks import finite
 from .constants import G
 from .contact import ContactLaw, LinearContact
 
@@ -121,12 +122,7 @@ class Parameter:
             raise ValueError(
                 f"parameter {self.name!r} ({self.description}) has no value: "
                 f"the source does not give it; pass {self.name}=... [{self.unit}]")
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"parameter {self.name!r} must be a number, got {value!r}") from None
-        if not math.isfinite(v):
-            raise ValueError(f"parameter {self.name!r} must be finite, got {v!r}")
+        v = finite(f"parameter {self.name!r}", value)
         if self.minimum is not None:
             bad = v <= self.minimum if self.strict else v < self.minimum
             if bad:

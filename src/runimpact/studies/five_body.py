@@ -184,11 +184,6 @@ def curve_metrics(t, f, body_weight: float) -> ImpactMetrics:
 # ---------------------------------------------------------------------------
 
 
-def _v0_params(n, v0):
-    v0 = _finite("v0", v0)
-    return {f"v{i}_0": v0 for i in range(1, n + 1)}
-
-
 def ly_model(shoe: int = 1, soil: int = 1, v0: float = V0, **overrides) -> MSDModel:
     """The Ly et al. five-body model for one shoe and soil of the review's Table 3.
 
@@ -220,10 +215,8 @@ def ly_simulate(shoe: int = 1, soil: int = 1, v0: float = V0, *, t_end: float = 
     ----------
     shoe, soil, v0, **overrides
         As in :func:`ly_model` (v0 [m/s], overrides SI).
-    t_end : float
-        Simulated time [s].
-    dt : float
-        Output interval [s].
+    t_end, dt : float
+        As in :func:`ly_grid`.
 
     Returns
     -------
@@ -243,6 +236,31 @@ def ly_metrics(result: SimulationResult) -> ImpactMetrics:
 def _ly_values(shoe, soil):
     vals = ly_model(shoe, soil).values()
     return {k: vals[k] for k in ("k_s", "k6", "b6", "c6")}
+
+
+def _ly_sweep(shoes, soils, v0s, t_end, dt):
+    """The Ly et al. model on the grid ``shoes x soils x v0s`` in one :func:`runimpact.sweep`.
+
+    Returns the grid (list of ``(shoe, soil, v0)``, the sweep's run order), the
+    :class:`runimpact.SweepResult` (states kept) and the body weight [N].
+    """
+    for s in shoes:
+        _check_choice("shoe", s, SHOES)
+    for s in soils:
+        _check_choice("soil", s, SOILS)
+    grid = list(itertools.product(shoes, soils, v0s))
+    vals = [_ly_values(sh, so) for sh, so, _ in grid]
+    params = {k: np.array([v[k] for v in vals]) for k in ("k_s", "k6", "b6", "c6")}
+    v0 = np.array([_finite("v0", g[2]) for g in grid])
+    params.update({f"v{i}_0": v0 for i in range(1, 6)})
+    base = ly_model(*grid[0])
+    sw = sweep(base, params, t_end, dt=dt, stop_at_takeoff=False, keep_states=True, **_SOLVER)
+    return grid, sw, body_weight(base)
+
+
+def _compressions(x1, x5) -> tuple[float, float]:
+    """Largest compression of the sole, max(x1 - x5), and of the soil, max(x5) [m]."""
+    return float(np.max(x1 - x5)), float(np.max(x5))
 
 
 @dataclass
@@ -345,23 +363,13 @@ def ly_grid(shoes=SHOES, soils=SOILS, v0: float = V0, *, t_end: float = T_END,
     LyGrid
     """
     shoes, soils = tuple(shoes), tuple(soils)
-    for s in shoes:
-        _check_choice("shoe", s, SHOES)
-    for s in soils:
-        _check_choice("soil", s, SOILS)
-    cells = list(itertools.product(shoes, soils))
-    vals = [_ly_values(sh, so) for sh, so in cells]
-    params = {k: np.array([v[k] for v in vals]) for k in ("k_s", "k6", "b6", "c6")}
-    params.update(_v0_params(5, v0))
-    base = ly_model(shoes[0], soils[0], v0)
-    sw = sweep(base, params, t_end, dt=dt, stop_at_takeoff=False, keep_states=True, **_SOLVER)
-    bw = body_weight(base)
+    cells, sw, bw = _ly_sweep(shoes, soils, (v0,), t_end, dt)
     shape = (len(shoes), len(soils))
     out = {k: np.full(shape, np.nan) for k in ("peak", "time", "lr", "lrm", "sole", "soil")}
     kind = np.empty(shape, dtype=object)
     grf = np.full(shape + (sw.t.size,), np.nan)
     nfev = np.zeros(shape, dtype=int)
-    for r, (sh, so) in enumerate(cells):
+    for r, (sh, so, _) in enumerate(cells):
         i, j = shoes.index(sh), soils.index(so)
         t, f = sw.curve(r)
         m = curve_metrics(t, f, bw)
@@ -369,8 +377,7 @@ def ly_grid(shoes=SHOES, soils=SOILS, v0: float = V0, *, t_end: float = T_END,
         out["peak"][i, j], out["time"][i, j] = m.peak, m.time
         out["lr"][i, j], out["lrm"][i, j] = m.loading_rate_20_80, m.loading_rate_max
         x = sw.states[r, : t.size, :5]
-        out["sole"][i, j] = np.max(x[:, 0] - x[:, 4])
-        out["soil"][i, j] = np.max(x[:, 4])
+        out["sole"][i, j], out["soil"][i, j] = _compressions(x[:, 0], x[:, 4])
         grf[i, j, : t.size] = f
         nfev[i, j] = sw.nfev[r]
     first = {k: np.array([_ly_values(s, soils[0])[k] for s in shoes]) for k in ("k6", "b6", "c6")}
@@ -537,9 +544,9 @@ def ly_unit_readings(shoe: int = 3, soil: int = 4, v0: float = V0, *, t_end: flo
                 if err.status != _UNRESOLVED or attempt == _REFINEMENTS:
                     raise
                 h /= 10.0
-        x1, x5 = r.displacement("m1"), r.displacement("m5")
         out.append(UnitReading(label, ov, ly_metrics(r), float(r.grf.max()),
-                               float(np.max(x1 - x5)), float(np.max(x5)), r.nfev, h))
+                               *_compressions(r.displacement("m1"), r.displacement("m5")),
+                               r.nfev, h))
     return out
 
 
@@ -877,21 +884,10 @@ class LyExplorer:
                  t_end: float = T_END, t_show: float = 0.1, dt: float = DT):
         self.controls = {"shoe": [int(s) for s in shoes], "soil": [int(s) for s in soils],
                          "v0": [float(v) for v in v0]}
-        for s in self.controls["shoe"]:
-            _check_choice("shoe", s, SHOES)
-        for s in self.controls["soil"]:
-            _check_choice("soil", s, SOILS)
         self.labels = {"shoe": "shoe (Ly et al. 1-4)", "soil": "soil (1 softest - 6 stiffest)",
                        "v0": "touchdown velocity v0 (m/s)"}
-        grid = list(itertools.product(*self.controls.values()))
-        vals = [_ly_values(sh, so) for sh, so, _ in grid]
-        params = {k: np.array([v[k] for v in vals]) for k in ("k_s", "k6", "b6", "c6")}
-        v0s = np.array([g[2] for g in grid])
-        params.update({f"v{i}_0": v0s for i in range(1, 6)})
-        base = ly_model(grid[0][0], grid[0][1], grid[0][2])
-        self.sweep = sweep(base, params, _positive("t_end", t_end), dt=dt, stop_at_takeoff=False,
-                           keep_states=True, **_SOLVER)
-        self.body_weight = body_weight(base)
+        grid, self.sweep, self.body_weight = _ly_sweep(*self.controls.values(),
+                                                       _positive("t_end", t_end), dt)
         self.t_show = _positive("t_show", t_show)
         self._index = {key: i for i, key in enumerate(grid)}
 
@@ -923,13 +919,14 @@ class LyExplorer:
         bw = self.body_weight
         m = curve_metrics(t, f, bw)
         x = self.sweep.states[i, : t.size, :5]
+        sole, soil = _compressions(x[:, 0], x[:, 4])
         shown = t <= self.t_show + 1e-12
         return {
             "x": 1e3 * t[shown],
             "curves": {"vertical GRF": f[shown] / bw},
             "metrics": dict(zip(self.METRICS, (
                 m.peak_bw, 1e3 * m.time, m.loading_rate_20_80_bw, m.loading_rate_max_bw,
-                1e3 * float(np.max(x[:, 0] - x[:, 4])), 1e3 * float(np.max(x[:, 4]))))),
+                1e3 * sole, 1e3 * soil))),
         }
 
 

@@ -208,14 +208,8 @@ def hopping_contact_time(mass: float, k: float, v0: float, *, g: float = G) -> f
 
     Parameters
     ----------
-    mass : float
-        Body mass, m [kg].
-    k : float
-        Vertical stiffness, k_ver [N/m].
-    v0 : float
-        Downward touchdown velocity, v0 [m/s], non-negative.
-    g : float, optional
-        Gravitational acceleration, g [m/s^2].
+    mass, k, v0, g : float
+        As in :func:`hopping_solution` (``v0`` non-negative).
 
     Returns
     -------
@@ -223,8 +217,11 @@ def hopping_contact_time(mass: float, k: float, v0: float, *, g: float = G) -> f
         Contact time, t_c [s].
     """
     mass, k, g = _positive("mass", mass), _positive("k", k), _positive("g", g)
-    v0 = _nonnegative("v0", v0)
-    w = math.sqrt(k / mass)
+    return _contact_time(math.sqrt(k / mass), _nonnegative("v0", v0), g)
+
+
+def _contact_time(w: float, v0: float, g: float) -> float:
+    """``t_c = 2 (π - arctan(ω v0 / g)) / ω`` [s] of :func:`hopping_contact_time`."""
     return 2.0 / w * (math.pi - math.atan(w * v0 / g))
 
 
@@ -237,14 +234,8 @@ def hopping_peak_force(mass: float, k: float, v0: float, *, g: float = G) -> flo
 
     Parameters
     ----------
-    mass : float
-        Body mass, m [kg].
-    k : float
-        Vertical stiffness, k_ver [N/m].
-    v0 : float
-        Downward touchdown velocity, v0 [m/s].
-    g : float, optional
-        Gravitational acceleration, g [m/s^2].
+    mass, k, v0, g : float
+        As in :func:`hopping_solution`.
 
     Returns
     -------
@@ -301,12 +292,8 @@ def hopping_check(mass: float = 70.0, k: float = 20e3, v0: float = 0.8, *, dt: f
 
     Parameters
     ----------
-    mass : float
-        Body mass, m [kg].
-    k : float
-        Vertical stiffness, k_ver [N/m].
-    v0 : float
-        Downward touchdown velocity, v0 [m/s].
+    mass, k, v0 : float
+        As in :func:`hopping_solution`.
     dt, rtol, atol : float
         Output interval [s] and tolerances of :func:`runimpact.simulate`.
 
@@ -360,7 +347,7 @@ def omega_from_contact_time(contact_time: float, v0: float, *, g: float = G) -> 
         return 2.0 * math.pi / tc
 
     def res(w):
-        return 2.0 / w * (math.pi - math.atan(w * v0 / g)) - tc
+        return _contact_time(w, v0, g) - tc
 
     return optimize.brentq(res, math.pi / tc * (1 + 1e-12), 2.0 * math.pi / tc, xtol=1e-14, rtol=1e-14)
 
@@ -724,18 +711,10 @@ def estimate_stiffness(t, f, mass: float, *, speed: float, leg_length: float,
         Time, t [s], from touchdown (``t[0]``) to take-off (``t[-1]``).
     f : array_like
         Vertical ground reaction force, f [N].
-    mass : float
-        Body mass, m [kg].
-    speed : float
-        Forward running speed, v [m/s].
-    leg_length : float
-        Leg length, L0 [m].
+    mass, speed, leg_length, contact_time, g : float
+        As in :func:`runimpact.metrics.leg_stiffness_mcmahon`.
     flight_time : float
         Flight time after the stance, t_f [s].
-    contact_time : float or None, optional
-        Contact time, t_c [s]; default ``t[-1] - t[0]``.
-    g : float, optional
-        Gravitational acceleration, g [m/s^2].
 
     Returns
     -------

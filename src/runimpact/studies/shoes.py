@@ -879,9 +879,8 @@ def stiffness_at_load(s, load: float) -> dict[str, float]:
 
     Parameters
     ----------
-    s : Shoe or str
-    load : float
-        Force [N], > 0.
+    s, load
+        As in :func:`compression_at_load`.
 
     Returns
     -------
