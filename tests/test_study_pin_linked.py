@@ -176,7 +176,9 @@ def test_tolerance_is_printed_precision(table):
 def test_missing_paper(tmp_path, monkeypatch):
     with pytest.raises(FileNotFoundError, match="nope.txt"):
         pl.find_paper(tmp_path / "nope.txt")
-    monkeypatch.setattr(pl, "_search_roots", lambda: (tmp_path,))
+    monkeypatch.setenv("RUNIMPACT_TARGETS", str(scorecard.find_targets()))  # targets still found
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
     with pytest.raises(FileNotFoundError, match=re.escape(pl.PAPER_FILENAME)):
         pl.find_paper()
     with pytest.raises(FileNotFoundError, match=re.escape(pl.PAPER_FILENAME)):
@@ -192,5 +194,6 @@ def test_paper_found_from_shared_folder(tmp_path, monkeypatch, text):
     (seeds / pl.PAPER_FILENAME).write_text(text, encoding="utf-8")
     deep = tmp_path / "repo" / "book"
     deep.mkdir(parents=True)
-    monkeypatch.setattr(pl, "_search_roots", lambda: (deep,))
+    monkeypatch.chdir(deep)
+    monkeypatch.setattr(scorecard, "_repo_root", lambda: deep)
     assert pl.find_paper() == (seeds / pl.PAPER_FILENAME).resolve()

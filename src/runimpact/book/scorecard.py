@@ -184,17 +184,39 @@ def find_targets(path: str | os.PathLike | None = None) -> Path:
             if not p.is_file():
                 raise FileNotFoundError(f"targets file given by {what} does not exist: {p}")
             return p
-    searched = []
-    for start in (Path.cwd(), _repo_root()):
-        for d in (start, *start.parents):
-            candidate = (d / ".." / "shared" / TARGETS_FILENAME).resolve()
-            if candidate.is_file():
-                return candidate
-            searched.append(str(candidate))
+    found, searched = find_shared(TARGETS_FILENAME)
+    if found is not None:
+        return found
     raise FileNotFoundError(
         f"no targets file {TARGETS_FILENAME!r}: pass a path (--targets PATH), set "
         f"{TARGETS_ENV}, or place it in ../shared/ of the working directory or of the "
-        f"repository; searched: {', '.join(dict.fromkeys(searched))}")
+        f"repository; searched: {', '.join(searched)}")
+
+
+def find_shared(*parts: str) -> tuple[Path | None, list[str]]:
+    """Look for ``../shared/<parts>`` beside the working directory or the repository.
+
+    The search goes up from the current directory, then from the repository
+    root of this package: the first ``<dir>/../shared/<parts>`` that exists.
+
+    Parameters
+    ----------
+    *parts : str
+        Path inside the shared folder, e.g. ``"seeds", "paper.txt"``.
+
+    Returns
+    -------
+    (pathlib.Path or None, list of str)
+        The file found (or None) and the places searched, in order.
+    """
+    searched = []
+    for start in (Path.cwd(), _repo_root()):
+        for d in (start, *start.parents):
+            candidate = d.joinpath("..", "shared", *parts).resolve()
+            if candidate.is_file():
+                return candidate, searched
+            searched.append(str(candidate))
+    return None, list(dict.fromkeys(searched))
 
 
 def load_targets(path: str | os.PathLike | None = None, *,

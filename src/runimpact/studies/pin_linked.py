@@ -61,13 +61,23 @@ values, in the note of ``akyy12.table1.totals``.
 from __future__ import annotations
 
 import itertools
+import json as _json
+import math as _math
 import os
 import re
+import warnings as _warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping
 
-from ..book.scorecard import Outcome, published, reproduces, target, tolerance
+import numpy as _np
+
+from .. import anthropometry as _an
+from .. import contact as _ct
+from .. import fit as _fit
+from .. import matching as _mt
+from .. import planar as _pl
+from ..book.scorecard import Outcome, find_shared, published, reproduces, target, tolerance
 
 __all__ = ["PAPER_FILENAME", "TOTALS_ID", "OBJECTIVE_ID", "PHASES", "CONDITIONS", "COMPONENTS",
            "ALTERNATIVE_SCORES", "PrintedRow", "RestoredRow", "RestoredTable", "MisreadingCheck",
@@ -132,11 +142,6 @@ ALTERNATIVE_SCORES: dict[str, Callable[..., float]] = {
 # ---------------------------------------------------------------------------
 
 
-def _search_roots() -> tuple[Path, ...]:
-    """Directories whose ``../shared`` (or a parent's) may hold the paper."""
-    return (Path.cwd(), Path(__file__).resolve().parents[3])
-
-
 def find_paper(path: str | os.PathLike | None = None) -> Path:
     """Locate the text of Allen, King & Yeadon (2012).
 
@@ -166,17 +171,13 @@ def find_paper(path: str | os.PathLike | None = None) -> Path:
         if not p.is_file():
             raise FileNotFoundError(f"the text of Allen, King & Yeadon (2012) does not exist: {p}")
         return p
-    searched = []
-    for start in _search_roots():
-        for d in (start, *start.parents):
-            candidate = (d / ".." / "shared" / "seeds" / PAPER_FILENAME).resolve()
-            if candidate.is_file():
-                return candidate
-            searched.append(str(candidate))
+    found, searched = find_shared("seeds", PAPER_FILENAME)
+    if found is not None:
+        return found
     raise FileNotFoundError(
         f"the text of Allen, King & Yeadon (2012), {PAPER_FILENAME!r}, was not found: place the "
         f"shared material (../shared/seeds/) beside the repository or pass its path; searched: "
-        f"{', '.join(dict.fromkeys(searched))}")
+        f"{', '.join(searched)}")
 
 
 @dataclass(frozen=True)
@@ -608,3 +609,578 @@ def table1_arithmetic() -> Mapping[str, Outcome]:
         If the paper's text is not found (the scorecard shows an error).
     """
     return {TOTALS_ID: totals_outcome(restore_table1())}
+
+
+# ===========================================================================
+# The designed experiment: how much foot compression does a rigid
+# pin-linked model need to match a body with internal compliance?
+# ===========================================================================
+#
+# Allen, King & Yeadon's claims (akyy12.claim.ordering, .internal_loading)
+# rest on recorded triple jumps, which are not public.  This part of the
+# study tests them on a DESIGNED EXPERIMENT WITH KNOWN TRUTH, and says so
+# wherever it reports:
+#
+# - the "truth" is a planar running stance (trunk+head+arms+swing leg,
+#   thigh, shank, foot; de Leva's segments scaled to Allen's athlete), with
+#   angle-driven hip, knee and ankle, a free trunk, Allen wobbling masses in
+#   the trunk, thigh and shank, and Allen foot contacts at heel, ball and toe
+#   that compress at most 20 mm (:func:`truth_model`);
+# - its joint angles are designed inputs (:func:`designed_motion`): inverse
+#   kinematics of a designed centre-of-mass path (the double integral of a
+#   designed running GRF: a heel-strike impact and an active peak), with
+#   small corrections (:data:`DESIGN_CORRECTIONS`, found once by
+#   :func:`refine_design`) so that the truth's own simulated GRF follows the
+#   designed one;
+# - the target is the truth's simulated GRF on a 1 ms grid
+#   (:func:`truth_target`), exactly as a recorded contact would be;
+# - the RIGID pin-linked model (the same body, wobbling masses fixed to their
+#   segments, :meth:`runimpact.planar.PlanarModel.rigid`) is fitted with
+#   Allen's objective under each foot-compression limit
+#   (:func:`compression_experiment`), and the wobbling model itself is fitted
+#   to show that the search recovers the truth (:func:`recovery_experiment`).
+#
+# Every function takes the target and the model as arguments, so that the
+# real-runner version of the study can reuse them with recorded curves.
+
+#: Scorecard targets decided by the designed experiment.
+ORDERING_ID = "akyy12.claim.ordering"
+INTERNAL_LOADING_ID = "akyy12.claim.internal_loading"
+#: The stored full fits of the designed experiment (a few kB), next to this module.
+EXPERIMENT_FILE = Path(__file__).with_name("pin_linked_experiment_fits.json")
+
+_G = 9.81
+
+
+@dataclass(frozen=True)
+class StanceDesign:
+    """The designed inputs of the truth's running stance (SI units; DESIGNED, not measured).
+
+    Attributes
+    ----------
+    mass, stature : float
+        Body mass [kg] and stature [m] (Allen et al.'s athlete, 72.6 kg, 1.82 m).
+    speed : float
+        Forward COM velocity at touchdown [m/s].
+    contact_time : float
+        Contact time of the designed GRF [s].
+    v_down, v_up : float
+        Downward COM velocity at touchdown and upward at take-off [m/s].
+    impact : (float, float, float)
+        Impact bump of the designed vertical GRF: amplitude [BW], time [s]
+        and standard deviation [s] of a Gaussian, added to a half-sine
+        active force whose amplitude gives the vertical impulse.
+    braking : float
+        Amplitude of the designed horizontal GRF ``-A sin(2 pi t / T)`` [BW].
+    lean : float
+        Trunk angle at touchdown [rad] (negative: leaning forward).
+    knee_touchdown : float
+        Knee flexion at touchdown of the uncorrected design [rad].
+    heel_ahead : float
+        Horizontal distance of the heel contact ahead of the COM at touchdown [m].
+    foot_strike, foot_toeoff : float
+        Foot angle to the ground at touchdown (toes up, > 0) and at take-off [rad].
+    t_flat, t_heeloff : float
+        Times of foot flat and heel off [s]; the foot turns about the heel
+        before heel off and about the toe after it.
+    t_end : float
+        End of the drives [s] (after the contact time the joint angles come
+        to rest, :func:`designed_motion`).
+    knot_interval : float
+        Interval of the drives' spline knots [s].
+    wobbling_fraction : float
+        Fraction of the trunk+head, thigh and shank mass in their wobbling
+        masses [-] (Allen et al.: about two thirds of the body).
+    heel, ball, toe : (float, float)
+        Foot contact points in the foot frame (origin at the ankle) [m].
+    heel_back : float
+        x of the heel landmark (de Leva's HEEL) in the foot frame [m].
+    foot_com_z : float
+        z of the foot's centre of mass in the foot frame [m].
+    arms_height, arms_radius, swing_height, swing_radius : float
+        The arms and the swing leg are lumped into the trunk segment as
+        bodies at these heights above the hip (the swing leg below it) [m]
+        with these radii of gyration [m].
+    couplings : tuple
+        (wobbling mass, frequency [Hz], damping ratio [-]) of the three
+        Allen couplings, matched at ``coupling_amplitude``
+        (:meth:`runimpact.planar.AllenCoupling.coefficients`): the thigh and
+        shank from Miller & Hamill's (2009) longitudinal couplings (16.9 Hz,
+        0.32; 22.4 Hz, 0.20: the chapter notes' X7), the trunk designed
+        (8 Hz, 0.30).
+    coupling_amplitude : float
+        [m].
+    foot : mapping
+        Allen contact coefficients of the truth: ``k1h ... k6h`` (heel),
+        ``k1f ... k6f`` (ball and toe) [N/m, N/m^2, N s/m^2, 1/m, 1/m^2,
+        s/m^2], designed so that the foot compresses at most 20 mm.
+    """
+
+    mass: float = 72.6
+    stature: float = 1.82
+    speed: float = 3.5
+    contact_time: float = 0.22
+    v_down: float = 0.35
+    v_up: float = 0.35
+    impact: tuple = (0.8, 0.025, 0.008)
+    braking: float = 0.30
+    lean: float = _math.radians(-5.0)
+    knee_touchdown: float = _math.radians(10.0)
+    heel_ahead: float = 0.20
+    foot_strike: float = _math.radians(15.0)
+    foot_toeoff: float = _math.radians(-35.0)
+    t_flat: float = 0.035
+    t_heeloff: float = 0.10
+    t_end: float = 0.33
+    knot_interval: float = 0.005
+    wobbling_fraction: float = 2.0 / 3.0
+    heel: tuple = (-0.045, -0.085)
+    ball: tuple = (0.14, -0.085)
+    toe: tuple = (0.20, -0.085)
+    heel_back: float = -0.055
+    foot_com_z: float = -0.05
+    arms_height: float = 0.38
+    arms_radius: float = 0.15
+    swing_height: float = -0.25
+    swing_radius: float = 0.20
+    couplings: tuple = (("trunk", 8.0, 0.30), ("thigh", 16.9, 0.32), ("shank", 22.4, 0.20))
+    coupling_amplitude: float = 0.01
+    foot: tuple = (("k1h", 3.0e4), ("k2h", 4.0e6), ("k3h", 6.0e4), ("k4h", 5.0), ("k5h", 2000.0),
+                   ("k6h", 50.0), ("k1f", 4.0e4), ("k2f", 6.0e6), ("k3f", 6.0e4), ("k4f", 8.0),
+                   ("k5f", 3500.0), ("k6f", 50.0))
+
+    @property
+    def body_weight(self) -> float:
+        """[N]."""
+        return self.mass * _G
+
+
+#: Time constant [s] with which the joint rates decay after the designed contact.
+_AFTER = 0.01
+
+#: Corrections of the designed COM path and trunk angle (cubic B-spline
+#: coefficients: 8 for height [cm], 8 for forward position [cm], 8 for the
+#: trunk angle [0.02 rad]), found once by :func:`refine_design` (least
+#: squares: the truth's simulated GRF against the designed GRF) and typed
+#: here: the designed input of the truth's joint angles.
+DESIGN_CORRECTIONS = (0.0,) * 24
+
+
+def _rot(phi, v):
+    c, s = _math.cos(phi), _math.sin(phi)
+    return _np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def _smoother(u):
+    u = _np.clip(u, 0.0, 1.0)
+    return u ** 3 * (10.0 - 15.0 * u + 6.0 * u ** 2)
+
+
+@dataclass(frozen=True)
+class _Body:
+    """Inertia of the designed body (see :func:`designed_body`)."""
+
+    thigh: object
+    shank: object
+    foot: object
+    head_trunk: object
+    trunk_length: float
+    m_hat: float
+    z_hat: float
+    i_hat: float
+    z_head_trunk: float
+    foot_com: tuple
+
+
+def _inertia(design: StanceDesign) -> _Body:
+    d = design
+    length = {s: _an.mean_length(s, "male", d.stature)
+              for s in ("head", "trunk", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")}
+    seg = {s: _an.segment_parameters(s, d.mass, length[s]) for s in length}
+    ht = _an.combine([(seg["head"], 0.0), (seg["trunk"], seg["head"].length)])   # from the vertex
+    m_arms = 2.0 * sum(seg[s].mass for s in ("upper_arm", "forearm", "hand"))
+    m_swing = seg["thigh"].mass + seg["shank"].mass + seg["foot"].mass
+    z_ht = ht.length - ht.com                       # head+trunk CM above the hip
+    m_hat = ht.mass + m_arms + m_swing
+    z_hat = (ht.mass * z_ht + m_arms * d.arms_height + m_swing * d.swing_height) / m_hat
+    i_hat = (ht.inertia + ht.mass * (z_ht - z_hat) ** 2
+             + m_arms * (d.arms_radius ** 2 + (d.arms_height - z_hat) ** 2)
+             + m_swing * (d.swing_radius ** 2 + (d.swing_height - z_hat) ** 2))
+    foot_com = (d.heel_back + seg["foot"].com, d.foot_com_z)
+    return _Body(seg["thigh"], seg["shank"], seg["foot"], ht, seg["trunk"].length, m_hat, z_hat, i_hat,
+                 z_ht, foot_com)
+
+
+def designed_body(design: StanceDesign | None = None) -> _pl.PlanarModel:
+    """The truth's body, with wobbling masses, drives held at zero (DESIGNED).
+
+    Segments (de Leva 1996, male, scaled to ``design.stature``): ``trunk``
+    (origin at the hip: head and trunk, with the arms and the swing leg
+    lumped in at designed heights), ``thigh``, ``shank`` (origin at the
+    proximal joint, hanging along -z) and ``foot`` (origin at the ankle;
+    points ``heel``, ``ball``, ``toe``).  Joints ``hip``, ``knee``,
+    ``ankle``, angle-driven; the trunk is free (base ``x``, ``z``,
+    ``angle``).  Wobbling masses ``trunk_w``, ``thigh_w``, ``shank_w``
+    (Allen couplings ``k7_<segment>``, ``k8_<segment>``) hold
+    ``design.wobbling_fraction`` of the head+trunk, thigh and shank mass and
+    inertia, at their centres of mass.  Contacts: Allen's vertical and
+    horizontal laws at the heel (``k1h`` ... ``k6h``) and, sharing
+    parameters, at the ball and toe (``k1f`` ... ``k6f``).
+
+    Parameters
+    ----------
+    design : StanceDesign, optional
+
+    Returns
+    -------
+    runimpact.planar.PlanarModel
+    """
+    d = design or StanceDesign()
+    b = _inertia(d)
+    f = d.wobbling_fraction
+    ht = b.head_trunk
+    m_w, i_w = f * ht.mass, f * ht.inertia
+    m_fix = b.m_hat - m_w
+    z_fix = (b.m_hat * b.z_hat - m_w * b.z_head_trunk) / m_fix
+    i_fix = b.i_hat - (i_w + m_w * (b.z_head_trunk - b.z_hat) ** 2) - m_fix * (z_fix - b.z_hat) ** 2
+    trunk = _pl.Segment("trunk", m_fix, i_fix, com=(0.0, z_fix),
+                        points={"proximal": (0.0, 0.0), "distal": (0.0, b.trunk_length)})
+
+    def leg(name, p):
+        return _pl.Segment(name, (1 - f) * p.mass, (1 - f) * p.inertia, com=(0.0, -p.com),
+                           points={"proximal": (0.0, 0.0), "distal": (0.0, -p.length)})
+
+    thigh, shank = leg("thigh", b.thigh), leg("shank", b.shank)
+    foot = _pl.Segment("foot", b.foot.mass, b.foot.inertia, com=b.foot_com,
+                       points={"heel": d.heel, "ball": d.ball, "toe": d.toe})
+    zero = _pl.Spline.constant(0.0, d.t_end)
+    joints = [_pl.Joint("hip", "trunk", "thigh", "origin", drive=zero),
+              _pl.Joint("knee", "thigh", "shank", "distal", drive=zero),
+              _pl.Joint("ankle", "shank", "foot", "distal", drive=zero)]
+    masses = {"trunk": (m_w, i_w, (0.0, b.z_head_trunk)),
+              "thigh": (f * b.thigh.mass, f * b.thigh.inertia, (0.0, -b.thigh.com)),
+              "shank": (f * b.shank.mass, f * b.shank.inertia, (0.0, -b.shank.com))}
+    wob, params = [], dict(d.foot)
+    for name, freq, zeta in d.couplings:
+        m, i, c = masses[name]
+        wob.append(_pl.WobblingMass(f"{name}_w", name, m, i, c,
+                                    _pl.AllenCoupling(f"k7_{name}", f"k8_{name}")))
+        params[f"k7_{name}"], params[f"k8_{name}"] = _pl.AllenCoupling.coefficients(
+            m, freq, zeta, d.coupling_amplitude)
+    fore = (_ct.AllenContact({"k1": "k1f", "k2": "k2f", "k3": "k3f"}),
+            _ct.AllenHorizontalContact({"k4": "k4f", "k5": "k5f", "k6": "k6f"}))
+    heel = (_ct.AllenContact({"k1": "k1h", "k2": "k2h", "k3": "k3h"}),
+            _ct.AllenHorizontalContact({"k4": "k4h", "k5": "k5h", "k6": "k6h"}))
+    contacts = [_pl.ContactPoint("foot", "heel", *heel), _pl.ContactPoint("foot", "ball", *fore),
+                _pl.ContactPoint("foot", "toe", *fore)]
+    return _pl.PlanarModel("designed-runner", [trunk, thigh, shank, foot], joints, _pl.Base("trunk"),
+                           wob, contacts, params, title="designed running stance (known truth)",
+                           citation="designed experiment after Allen, King & Yeadon (2012)")
+
+
+def designed_grf(design: StanceDesign | None = None, t=None):
+    """The designed GRF the truth's motion is designed from (DESIGNED) [N].
+
+    Vertical: a Gaussian impact bump (``design.impact``, switched on
+    smoothly over the first 4 ms) plus a half-sine active force whose
+    amplitude gives the vertical impulse ``m (v_up + v_down + g T)``;
+    horizontal: ``-braking BW sin(2 pi t / T)`` (braking, then propulsion,
+    no net impulse).  Zero outside ``[0, T]``.
+
+    Parameters
+    ----------
+    design : StanceDesign, optional
+    t : array_like, optional
+        Times [s] (default a 0.1 ms grid over the contact).
+
+    Returns
+    -------
+    t, fx, fz : ndarray
+        [s], [N], [N].
+    """
+    d = design or StanceDesign()
+    T = d.contact_time
+    tf = _np.arange(0.0, T + 1e-12, 1e-4)
+    t = tf if t is None else _np.asarray(t, dtype=float)
+    a1, t1, s1 = d.impact
+
+    def bump(x):
+        return a1 * _np.exp(-0.5 * ((x - t1) / s1) ** 2) * _smoother(x / 0.004)
+
+    imp = _np.trapezoid(bump(tf), tf) * d.body_weight
+    a2 = (d.mass * (d.v_up + d.v_down + _G * T) - imp) / (d.body_weight * 2.0 * T / _math.pi)
+    inside = (t >= 0) & (t <= T)
+    tc = _np.clip(t, 0.0, T)
+    fz = _np.where(inside, d.body_weight * (bump(tc) + a2 * _np.sin(_math.pi * tc / T)), 0.0)
+    fx = _np.where(inside, -d.braking * d.body_weight * _np.sin(2 * _math.pi * tc / T), 0.0)
+    return t, fx, fz
+
+
+class _Kinematics:
+    """Inverse kinematics of the designed stance (foot rolling, two-link leg)."""
+
+    def __init__(self, design: StanceDesign):
+        self.d = design
+        self.b = _inertia(design)
+        self.Lt, self.Ls = self.b.thigh.length, self.b.shank.length
+        self.heel = _np.array(design.heel)
+        self.toe = _np.array(design.toe)
+
+    def foot_angle(self, t):
+        d = self.d
+        if t < d.t_flat:
+            return d.foot_strike * (1.0 - float(_smoother(t / d.t_flat)))
+        if t < d.t_heeloff:
+            return 0.0
+        return d.foot_toeoff * float(_smoother((t - d.t_heeloff) / (d.contact_time - d.t_heeloff)))
+
+    def ankle(self, t):
+        """Ankle position [m]: the foot turns about the heel (x = 0), then about the toe."""
+        phi = self.foot_angle(t)
+        if t < self.d.t_heeloff:
+            return -_rot(phi, self.heel)
+        return _np.array([self.toe[0] - self.heel[0], 0.0]) - _rot(phi, self.toe)
+
+    def offset(self, thigh, shank, foot, trunk):
+        """Whole-body COM relative to the hip [m] (wobbling masses at rest)."""
+        b, M = self.b, self.d.mass
+        knee = _rot(thigh, (0.0, -self.Lt))
+        ankle = knee + _rot(shank, (0.0, -self.Ls))
+        c = (b.m_hat * _rot(trunk, (0.0, b.z_hat)) + b.thigh.mass * _rot(thigh, (0.0, -b.thigh.com))
+             + b.shank.mass * (knee + _rot(shank, (0.0, -b.shank.com)))
+             + b.foot.mass * (ankle + _rot(foot, b.foot_com)))
+        return c / M
+
+    def two_link(self, hip, ankle):
+        """Thigh and shank angles [rad] putting the ankle at ``ankle`` (knee forward)."""
+        dv = ankle - hip
+        D = float(_np.hypot(*dv))
+        if D > self.Lt + self.Ls:
+            raise ValueError(f"designed motion: the ankle is out of the leg's reach "
+                             f"({D:.4f} m > {self.Lt + self.Ls:.4f} m)")
+        alpha = _math.atan2(dv[0], -dv[1])
+        bt = _math.acos(min(1.0, (self.Lt ** 2 + D * D - self.Ls ** 2) / (2 * self.Lt * D)))
+        bs = _math.acos(min(1.0, (self.Ls ** 2 + D * D - self.Lt ** 2) / (2 * self.Ls * D)))
+        return alpha + bt, alpha - bs
+
+    def pose(self, t, com, trunk, guess):
+        """Thigh, shank and foot angles and the hip placing the COM at ``com`` [rad, m]."""
+        foot = self.foot_angle(t)
+        ankle = self.ankle(t)
+        th, sh = guess
+        for _ in range(100):
+            hip = _np.asarray(com) - self.offset(th, sh, foot, trunk)
+            th2, sh2 = self.two_link(hip, ankle)
+            done = abs(th2 - th) + abs(sh2 - sh) < 1e-13
+            th, sh = th2, sh2
+            if done:
+                break
+        return th, sh, foot, hip
+
+    def touchdown(self):
+        """COM at touchdown [m] (heel at the origin) and the pose, from the touchdown knee flexion."""
+        d = self.d
+        D0 = _math.sqrt(self.Lt ** 2 + self.Ls ** 2 + 2 * self.Lt * self.Ls * _math.cos(d.knee_touchdown))
+        ankle = self.ankle(0.0)
+        th, sh = 0.3, 0.1
+        for _ in range(200):
+            off = self.offset(th, sh, d.foot_strike, d.lean)
+            hx = -d.heel_ahead - off[0]
+            hip = _np.array([hx, ankle[1] + _math.sqrt(D0 ** 2 - (ankle[0] - hx) ** 2)])
+            th2, sh2 = self.two_link(hip, ankle)
+            done = abs(th2 - th) + abs(sh2 - sh) < 1e-13
+            th, sh = th2, sh2
+            if done:
+                break
+        return hip + self.offset(th, sh, d.foot_strike, d.lean), (th, sh)
+
+
+def _bspline(values, T, t):
+    from scipy.interpolate import BSpline
+    c = _np.asarray(values, dtype=float)
+    knots = _np.concatenate([[0.0] * 3, _np.linspace(0.0, T, c.size - 2), [T] * 3])
+    return BSpline(knots, c, 3)(t)
+
+
+def designed_motion(design: StanceDesign | None = None, corrections=None) -> dict:
+    """The truth's joint angles: inverse kinematics of a designed COM path (DESIGNED).
+
+    The designed COM path is the double integral of :func:`designed_grf`
+    from the touchdown velocity ``(speed, -v_down)``, starting
+    ``heel_ahead`` behind the heel contact at the height the touchdown knee
+    flexion gives.  At each knot (``knot_interval``) the hip is placed so
+    that the whole-body COM (wobbling masses at rest) is on the path
+    raised by the heel's static compression under the designed force
+    (the drives then leave room for the foot to compress) plus the
+    ``corrections`` (B-splines, :data:`DESIGN_CORRECTIONS`), the trunk at
+    ``lean`` plus its correction, the foot at its designed angle rolling
+    about the heel then the toe; the thigh and shank follow by two-link
+    inverse kinematics.  After the contact the joint angles continue from
+    their take-off rates, which decay with a time constant of 10 ms (the
+    drives come to rest; a fitted model may stay on the ground longer than
+    the truth).
+
+    Parameters
+    ----------
+    design : StanceDesign, optional
+    corrections : sequence of 24 float, optional
+        Default :data:`DESIGN_CORRECTIONS`.
+
+    Returns
+    -------
+    dict
+        ``t`` knots [s]; ``hip``, ``knee``, ``ankle`` joint angles [rad]
+        (child minus parent, :mod:`runimpact.planar` conventions);
+        ``hip_position`` (2,) at touchdown [m]; ``com`` (knots, 2) of the
+        designed path [m].
+    """
+    d = design or StanceDesign()
+    c = _np.asarray(DESIGN_CORRECTIONS if corrections is None else corrections, dtype=float)
+    if c.shape != (24,):
+        raise ValueError(f"corrections must hold 24 numbers, got shape {c.shape}")
+    kin = _Kinematics(d)
+    T, dt = d.contact_time, d.knot_interval
+    tk = dt * _np.arange(int(round(T / dt)) + 1)
+    tf, fx, fz = designed_grf(d)
+    az, ax = fz / d.mass - _G, fx / d.mass
+    vz = -d.v_down + _np.concatenate([[0.0], _np.cumsum(0.5 * (az[1:] + az[:-1]) * _np.diff(tf))])
+    vx = d.speed + _np.concatenate([[0.0], _np.cumsum(0.5 * (ax[1:] + ax[:-1]) * _np.diff(tf))])
+    z = _np.concatenate([[0.0], _np.cumsum(0.5 * (vz[1:] + vz[:-1]) * _np.diff(tf))])
+    x = _np.concatenate([[0.0], _np.cumsum(0.5 * (vx[1:] + vx[:-1]) * _np.diff(tf))])
+    com0, guess = kin.touchdown()
+    path = _np.column_stack([com0[0] + _np.interp(tk, tf, x), com0[1] + _np.interp(tk, tf, z)])
+    p = dict(d.foot)
+    fzk = _np.interp(tk, tf, fz)
+    delta = (-p["k1h"] + _np.sqrt(p["k1h"] ** 2 + 4 * p["k2h"] * fzk)) / (2 * p["k2h"])
+    zk = path[:, 1] + delta + 0.01 * _bspline(c[:8], T, tk)
+    xk = path[:, 0] + 0.01 * _bspline(c[8:16], T, tk)
+    trunk = d.lean + 0.02 * _bspline(c[16:], T, tk)
+    hip, knee, ankle = [], [], []
+    hip0 = None
+    for t, xc, zc, tr in zip(tk, xk, zk, trunk):
+        th, sh, ft, h = kin.pose(float(t), (xc, zc), float(tr), guess)
+        guess = (th, sh)
+        hip0 = h if hip0 is None else hip0
+        hip.append(th - tr)
+        knee.append(sh - th)
+        ankle.append(ft - sh)
+    ext = tk[-1] + dt * _np.arange(1, int(round((d.t_end - T) / dt)) + 1)
+    out = {"t": _np.concatenate([tk, ext]), "hip_position": _np.asarray(hip0), "com": path}
+    for name, a in (("hip", hip), ("knee", knee), ("ankle", ankle)):
+        a = _np.asarray(a)
+        rate = (a[-1] - a[-2]) / dt
+        tau = ext - T
+        out[name] = _np.concatenate([a, a[-1] + rate * _AFTER * (1.0 - _np.exp(-tau / _AFTER))])
+    return out
+
+
+def truth_model(design: StanceDesign | None = None, corrections=None) -> _pl.PlanarModel:
+    """The truth: :func:`designed_body` driven by :func:`designed_motion` (DESIGNED).
+
+    Returns
+    -------
+    runimpact.planar.PlanarModel
+    """
+    d = design or StanceDesign()
+    mo = designed_motion(d, corrections)
+    return designed_body(d).with_drives(**{j: _pl.Spline(mo["t"], mo[j], name=j)
+                                           for j in ("hip", "knee", "ankle")})
+
+
+def truth_initial(design: StanceDesign | None = None, corrections=None) -> dict:
+    """The truth's initial conditions (DESIGNED): keywords of :func:`runimpact.planar.simulate`.
+
+    Returns
+    -------
+    dict
+        ``q0`` (hip position [m], trunk angle ``lean`` [rad]),
+        ``com_velocity`` ``(speed, -v_down)`` [m/s], ``touchdown=True``.
+    """
+    d = design or StanceDesign()
+    h = designed_motion(d, corrections)["hip_position"]
+    return {"q0": {"x": float(h[0]), "z": float(h[1]), "angle": float(d.lean)},
+            "com_velocity": (float(d.speed), float(-d.v_down)), "touchdown": True}
+
+
+def stance_target(result: _pl.PlanarResult, name: str = "") -> _mt.StanceTarget:
+    """A simulated contact as a target: its grid rows up to take-off, GRF, trunk angle, COM height.
+
+    Parameters
+    ----------
+    result : runimpact.planar.PlanarResult
+        A run stopped at take-off (``stop_at_takeoff=True``).
+    name : str, optional
+    """
+    n = len(result.t) - 1 if result.status == 1 else len(result.t)
+    root = result.model.root
+    return _mt.StanceTarget(result.t[:n], result.grf_x[:n], result.grf_z[:n],
+                            trunk_angle=result.segments[root].angle[:n], com_z=result.com[:n, 1],
+                            name=name)
+
+
+def truth_target(design: StanceDesign | None = None, corrections=None, *, dt: float = 1e-3):
+    """The truth simulated to take-off, as the target of the fits (DESIGNED EXPERIMENT).
+
+    Parameters
+    ----------
+    design : StanceDesign, optional
+    corrections : optional
+        See :func:`designed_motion`.
+    dt : float
+        Sampling interval of the target [s] (Allen et al.'s force plate: 1 ms).
+
+    Returns
+    -------
+    target : runimpact.matching.StanceTarget
+    result : runimpact.planar.PlanarResult
+        The truth's simulation.
+    """
+    d = design or StanceDesign()
+    model = truth_model(d, corrections)
+    res = _pl.simulate(model, d.t_end, dt=dt, stop_at_takeoff=True, **truth_initial(d, corrections))
+    return stance_target(res, "designed truth"), res
+
+
+def refine_design(design: StanceDesign | None = None, start=None, max_nfev: int = 60) -> _np.ndarray:
+    """Find the design corrections (offline; about 20 s): least squares of the truth's GRF.
+
+    Minimises, over the 24 coefficients of :func:`designed_motion`, the
+    differences between the truth's simulated and the designed GRF (1 ms
+    samples over the contact, in BW), plus the trunk's deviation from
+    ``lean`` (0.3 per 5 degrees at each knot), the take-off time's from the
+    contact time (50 per second) and the coefficients themselves (0.1 per
+    cm or per 0.02 rad: the corrections stay small).  Its result, rounded,
+    is :data:`DESIGN_CORRECTIONS`.
+
+    Returns
+    -------
+    ndarray (24,)
+    """
+    from scipy import optimize
+
+    d = design or StanceDesign()
+    body = designed_body(d)
+    T = d.contact_time
+    tc = _np.arange(0.0, T + 1e-12, 1e-3)
+    _, fx, fz = designed_grf(d, tc)
+    bw = d.body_weight
+
+    def resid(p):
+        n_bad = 2 * tc.size + int(round(T / d.knot_interval)) + 2 + p.size
+        try:
+            mo = designed_motion(d, p)
+            m = body.with_drives(**{j: _pl.Spline(mo["t"], mo[j]) for j in ("hip", "knee", "ankle")})
+            h = mo["hip_position"]
+            r = _pl.simulate(m, d.t_end, dt=1e-3, stop_at_takeoff=True, touchdown=True,
+                             q0={"x": float(h[0]), "z": float(h[1]), "angle": d.lean},
+                             com_velocity=(d.speed, -d.v_down))
+        except (ValueError, _pl.PlanarSimulationError):
+            return _np.full(n_bad, 10.0)
+        gz = _np.interp(tc, r.t, r.grf_z, right=0.0)
+        gx = _np.interp(tc, r.t, r.grf_x, right=0.0)
+        tr = _np.interp(mo["t"][:int(round(T / d.knot_interval)) + 1], r.t, r.segments["trunk"].angle)
+        return _np.concatenate([(gz - fz) / bw, (gx - fx) / bw, 0.3 * _np.degrees(tr - d.lean) / 5.0,
+                                [((r.takeoff or d.t_end) - T) * 50.0], 0.1 * p])
+
+    p0 = _np.zeros(24) if start is None else _np.asarray(start, dtype=float)
+    return optimize.least_squares(resid, p0, diff_step=1e-3, max_nfev=max_nfev).x
