@@ -359,3 +359,84 @@ def test_fit_whose_runs_cannot_start_says_so():
     r = ri.simulate(hopping(), dt=5e-4)
     with pytest.raises(SimulationError, match=r"fails at the fitted parameters \(v0 = .*check the bounds"):
         fit_grf(hopping(), r.t, r.grf, {"v0": (0.5, 1e200)}, maxiter=3, popsize=4, seed=0)
+
+
+# ======================================================================
+# Review findings: core (simulate, sweep, settings)
+# ======================================================================
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(rtol=0.5), r"rtol = 0.5 is above"),
+    (dict(rtol=1e300), r"rtol = 1e\+300 is above"),
+    (dict(atol=1.0), r"atol = 1.0 is above"),
+    (dict(max_steps=10 ** 30), r"max_steps must be a positive integer below 2\*\*62"),
+])
+def test_tolerances_and_step_limits_that_give_wrong_answers_are_refused(kwargs, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        ri.simulate("liu-nigg", **kwargs)
+
+
+def test_loosest_accepted_tolerance_still_gives_the_peak():
+    tight = ri.simulate("liu-nigg").grf.max()
+    loose = ri.simulate("liu-nigg", rtol=1e-2, atol=1e-3).grf.max()
+    assert loose == pytest.approx(tight, rel=0.05)
+
+
+def test_sweep_reports_meaningless_runs_like_simulate():
+    with pytest.warns(PhysicsWarning, match=r"1 of 2 runs are meaningless .*runs \[0\]"):
+        s = ri.sweep(hopping(), {"k_ver": [0.0, K]}, 0.6)
+    assert any("moved 2.25 m below" in w for w in s.warnings[0]) and s.warnings[1] == []
+    with pytest.warns(PhysicsWarning):
+        r = ri.simulate(hopping(k_ver=0.0), 0.6)
+    assert set(s.warnings[0]) == set(r.warnings)
+
+
+def test_spring_mass_below_the_ground_in_a_sweep():
+    with pytest.warns(PhysicsWarning, match="below the ground"):
+        s = ri.sweep("spring-mass-2d", {"k_leg": [0.0, 1e4]}, 0.6)
+    assert s.warnings[1] == []
+
+
+def test_a_ground_that_carries_nothing_warns():
+    with pytest.warns(PhysicsWarning, match="zero throughout"):
+        r = ri.simulate("liu-nigg", params={"c": -1e9})
+    assert r.warnings
+
+
+@pytest.mark.parametrize("values, match", [
+    ([True, False], "must be numbers"), ([], "are empty"), ([None, 1e4], "must be numbers"),
+    (None, "must be numbers"), (["1e4"], "must be numbers"),
+])
+def test_sweep_values_that_are_not_numbers(values, match):
+    with pytest.raises(ValueError, match=rf"values of 'k_ver' {match}"):
+        ri.sweep(hopping(), {"k_ver": values})
+
+
+@pytest.mark.parametrize("kwargs, exc, match", [
+    (dict(memory_limit="1GB"), ValueError, "memory_limit"),
+    (dict(memory_limit=float("nan")), ValueError, "memory_limit"),
+    (dict(progress=5), TypeError, "progress must be a callable"),
+])
+def test_sweep_options_are_checked_before_the_sweep(kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        ri.sweep(hopping(), {"v0": [V0]}, **kwargs)
+
+
+def test_booleans_are_not_numbers():
+    with pytest.raises(ValueError, match=r"parameter 'm' must be a number, got True"):
+        ri.model("hopping-1d", m=True)
+    with pytest.raises(ValueError, match=r"option shoe=True is not a valid value"):
+        ri.model("ly", shoe=True)
+
+
+def test_params_must_be_a_mapping():
+    with pytest.raises(TypeError, match="params must be a mapping"):
+        ri.simulate(hopping(), params=[("m", 70.0)])
+
+
+def test_an_output_too_large_for_memory_is_a_clear_error(monkeypatch):
+    from runimpact import integrate
+    assert integrate.MAX_OUTPUT_BYTES == 2 * 1024 ** 3
+    # 1e-10 s output interval over a 0.3 s stance: 3e9 rows, far beyond 2 GiB.
+    with pytest.raises(SimulationError, match=r"output would exceed 2 GiB") as info:
+        ri.simulate(hopping(), dt=1e-10)
+    assert info.value.status == -6

@@ -78,6 +78,10 @@ def model(name: str, **overrides):
                        f"models are {catalogue()}") from None
     signature = inspect.signature(build).parameters
     options = {k: overrides.pop(k) for k in list(overrides) if k in signature}
+    for k, v in options.items():
+        if isinstance(v, (bool, type(None))):
+            raise ValueError(f"model {name!r}: option {k}={v!r} is not a valid value "
+                             f"(options of {name!r}: {list(signature)})")
     try:
         m = build(**options)
     except (TypeError, ValueError) as err:

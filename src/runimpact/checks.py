@@ -8,11 +8,18 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 __all__ = ["number", "positive", "nonnegative", "finite"]
 
 
 def number(name: str, value) -> float:
-    """``value`` as float; ``ValueError`` naming ``name`` if it is not a number."""
+    """``value`` as float; ``ValueError`` naming ``name`` if it is not a number.
+
+    Booleans are refused (``True`` is not a mass of 1 kg), and so is None.
+    """
+    if value is None or isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be a number, got {value!r}")
     try:
         return float(value)
     except (TypeError, ValueError):

@@ -145,9 +145,10 @@ def run(y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop):
 def evaluate(y, p, outs, deriv):
     evaluate_kernel(rhs, outputs, y, p, outs, deriv)
 
-def sweep(Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop, keep, G, S, n_valid, status, nfev):
+def sweep(Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop, keep, G, S, n_valid, status, nfev,
+          Y_max):
     sweep_kernel(rhs, grf, Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop, keep, G, S,
-                 n_valid, status, nfev)
+                 n_valid, status, nfev, Y_max)
 """
 
 

@@ -16,7 +16,8 @@ Status codes returned by :func:`dopri5`
 zero after contact); ``-1`` too many steps; ``-2`` step size underflow;
 ``-3`` non-finite state or derivative; ``-4`` the run could not start (the
 first step the initial state and tolerances ask for is below the resolution
-of time); ``-5`` the output grid does not resolve the GRF peak (set by the
+of time); ``-6`` the output would exceed :data:`MAX_OUTPUT_BYTES`; ``-5`` the
+output grid does not resolve the GRF peak (set by the
 callers, :func:`sweep_kernel` and :func:`runimpact.simulate`, which compare
 the output with the largest GRF at the integrator's steps).
 
@@ -67,7 +68,12 @@ STATUS_MESSAGES = {
          "ask for is below the resolution of time (check the touchdown velocities and atol)"),
     -5: ("the output grid does not resolve the GRF peak: the largest GRF at the integrator's "
          "steps exceeds the largest on the output grid by more than 5 % (reduce dt)"),
+    -6: ("the output would exceed 2 GiB (MAX_OUTPUT_BYTES): raise dt, reduce t_end, or stop "
+         "at take-off"),
 }
+
+#: Largest memory the output of one run may take [bytes] (status ``-6`` beyond).
+MAX_OUTPUT_BYTES = 2 * 1024 ** 3
 
 #: Take-off times kept per run (later ones are dropped, and the last kept is NaN-marked).
 MAX_EVENTS = 256
@@ -208,6 +214,7 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
     """
     n = y0.shape[0]
     n_out = int(np.floor(t_end / dt_out + 1e-9)) + 2
+    max_rows = max(1024, MAX_OUTPUT_BYTES // (8 * (n + 1)))
     cap = min(n_out, 1024)
     t_out = np.empty(cap)
     y_out = np.empty((cap, n))
@@ -339,9 +346,13 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
         elif f_new > 0.0:
             in_contact = True
         t_lim = t_stop if stop else t_new
+        full = False
         while next_out <= t_lim + 1e-12 * dt_out and i_out < n_out - 1:
             if i_out + 1 >= t_out.shape[0]:
-                t_out, y_out = _grow(t_out, y_out, i_out, n_out)
+                if t_out.shape[0] >= max_rows:
+                    full = True
+                    break
+                t_out, y_out = _grow(t_out, y_out, i_out, min(n_out, max_rows))
             theta = (next_out - t) / h
             if theta > 1.0:
                 theta = 1.0
@@ -349,6 +360,9 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
             _dense(y, K, h, theta, y_out[i_out])
             i_out += 1
             next_out = i_out * dt_out
+        if full:
+            status = -6
+            break
         if stop:
             if t_out[i_out - 1] < t_stop:
                 if i_out >= t_out.shape[0]:
@@ -390,15 +404,17 @@ def evaluate(rhs, outputs, y, p, outs, deriv):
 @_jit(types.void(_RHS, _GRF, _mat, _mat, types.float64, types.float64, types.float64,
                        types.float64, types.float64, types.int64, types.boolean, types.boolean,
                        _mat, types.float64[:, :, ::1], types.int64[::1], types.int64[::1],
-                       types.int64[::1]), parallel=True)
+                       types.int64[::1], _mat), parallel=True)
 def sweep_kernel(rhs, grf, Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop, keep, G_out,
-                 S_out, n_valid, status, nfev):
+                 S_out, n_valid, status, nfev, Y_max):
     """Run :func:`dopri5` for every row of ``Y0``/``P``; GRF (and states) on the grid.
 
     Runs are independent and spread over the available cores (``numba.prange``;
     ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS`` limits them).  A run
     whose output grid misses its GRF peak (see :data:`PEAK_RESOLUTION`) gets
-    status ``-5``; a failed run keeps the rows it computed.
+    status ``-5``; a failed run keeps the rows it computed.  ``Y_max``
+    receives each run's largest value of every state component on the grid
+    (for plausibility checks without keeping the states).
     """
     for r in numba.prange(Y0.shape[0]):
         t, y, st, nf, _, peak = dopri5(rhs, grf, Y0[r], P[r], t_end, dt, rtol, atol, h_max,
@@ -408,11 +424,16 @@ def sweep_kernel(rhs, grf, Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop,
         if m > 1 and abs(t[m - 1] - (m - 1) * dt) > 1e-9 * dt:
             m -= 1
         f_max = 0.0
+        for j in range(Y_max.shape[1]):
+            Y_max[r, j] = -np.inf
         for i in range(m):
             f = grf(y[i], P[r])
             G_out[r, i] = f
             if f > f_max:
                 f_max = f
+            for j in range(Y_max.shape[1]):
+                if y[i, j] > Y_max[r, j]:
+                    Y_max[r, j] = y[i, j]
             if keep:
                 S_out[r, i] = y[i]
         if st >= 0 and peak[0] > 0.0 and f_max < (1.0 - PEAK_RESOLUTION) * peak[0]:

@@ -41,12 +41,17 @@ from .constants import G
 from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES
 
 __all__ = ["SimulationError", "SimulationResult", "SweepResult", "PhysicsWarning", "simulate",
-           "sweep", "compiled", "MIN_RTOL", "MIN_ATOL", "SWEEP_MEMORY_LIMIT"]
+           "sweep", "compiled", "MIN_RTOL", "MIN_ATOL", "MAX_RTOL", "MAX_ATOL", "SWEEP_MEMORY_LIMIT"]
 
 #: Smallest accepted relative tolerance (as ``solve_ivp``: 100 machine epsilons).
 MIN_RTOL = 100 * np.finfo(float).eps
 #: Smallest accepted absolute tolerance [m, m/s].
 MIN_ATOL = 1e-16
+#: Largest accepted relative tolerance: looser ones give impact peaks that
+#: are wrong by tens of per cent with no sign of it.
+MAX_RTOL = 1e-2
+#: Largest accepted absolute tolerance [m, m/s] (a millimetre).
+MAX_ATOL = 1e-3
 #: Largest memory a sweep may allocate for its outputs [bytes] (see ``memory_limit``).
 SWEEP_MEMORY_LIMIT = 2 * 1024 ** 3
 
@@ -67,6 +72,10 @@ class SimulationError(RuntimeError):
         self.status = status
         self.t_reached = t_reached
         self.result = result
+
+
+_NO_LOAD = ("the ground reaction force is zero throughout: the body never loads the ground "
+            "(check the contact's parameters)")
 
 
 def _resolve_model(model):
@@ -190,6 +199,12 @@ def _settings(dt, rtol, atol, h_max, t_end, max_steps=1, stop_at_takeoff=True):
     if vals["rtol"] < MIN_RTOL:
         raise ValueError(f"rtol = {rtol!r} is below {MIN_RTOL:.3g} (100 machine epsilons): "
                          f"double precision cannot meet it")
+    if vals["rtol"] > MAX_RTOL:
+        raise ValueError(f"rtol = {rtol!r} is above {MAX_RTOL:g}: so loose a tolerance gives "
+                         f"force peaks wrong by tens of per cent")
+    if vals["atol"] > MAX_ATOL:
+        raise ValueError(f"atol = {atol!r} is above {MAX_ATOL:g} [m, m/s]: the error control "
+                         f"would not resolve the millimetres of an impact")
     if vals["atol"] < MIN_ATOL:
         raise ValueError(f"atol = {atol!r} is below {MIN_ATOL:g} [m, m/s]: at touchdown the "
                          f"displacements are zero, and the error control would ask for steps "
@@ -199,8 +214,8 @@ def _settings(dt, rtol, atol, h_max, t_end, max_steps=1, stop_at_takeoff=True):
         raise ValueError(f"t_end / dt = {vals['t_end'] / vals['dt']:.3g} output intervals is more "
                          f"than 1e15; increase dt or reduce t_end")
     if isinstance(max_steps, (bool, np.bool_)) or not isinstance(max_steps, numbers.Integral) \
-            or max_steps < 1:
-        raise TypeError(f"max_steps must be a positive integer, got {max_steps!r}")
+            or not 1 <= max_steps < 2 ** 62:
+        raise TypeError(f"max_steps must be a positive integer below 2**62, got {max_steps!r}")
     if not isinstance(stop_at_takeoff, (bool, np.bool_)):
         raise TypeError(f"stop_at_takeoff must be True or False, got {stop_at_takeoff!r}")
     return vals
@@ -267,6 +282,8 @@ def simulate(model, t_end=0.3, *, params: Mapping[str, float] | None = None, dt=
         If the motion is meaningless for a runner (also in ``warnings``).
     """
     model = _resolve_model(model)
+    if params is not None and not isinstance(params, Mapping):
+        raise TypeError(f"params must be a mapping {{name: value}}, got {type(params).__name__}")
     if params:
         model = model.with_params(**params)
     values = model.values()
@@ -307,6 +324,8 @@ def simulate(model, t_end=0.3, *, params: Mapping[str, float] | None = None, dt=
     check = getattr(model, "implausible", None)
     if check is not None:
         result.warnings = list(check(result))
+    if not np.any(grf > 0):
+        result.warnings.append(_NO_LOAD)
     bad = ~(np.isfinite(grf) & np.all(np.isfinite(outs), axis=1) & np.all(np.isfinite(acc), axis=1))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -353,6 +372,12 @@ class SweepResult:
         Right-hand-side evaluations of each run.
     params : dict
         Parameter name -> array of the swept values.
+    warnings : list of list of str
+        For each run, why its motion is meaningless for a runner (a body
+        sinking more than a metre, no load on the ground), as
+        :func:`simulate` would warn; empty lists for plausible runs.  The
+        tests that need the whole motion (the spring-mass leg's length) are
+        :func:`simulate`'s only.
     """
 
     t: np.ndarray
@@ -362,6 +387,7 @@ class SweepResult:
     status: np.ndarray
     nfev: np.ndarray
     params: dict
+    warnings: list = field(default_factory=list)
 
     def __len__(self):
         return self.grf.shape[0]
@@ -465,8 +491,18 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
             raise ValueError(f"model {model.name!r} has no parameter {k!r}"
                              f"{f' (did you mean {close[0]!r}?)' if close else ''}; "
                              f"its parameters are {sorted(known)}")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a callable progress(done, total), got {progress!r}")
+    if isinstance(memory_limit, (bool, np.bool_)) or not isinstance(memory_limit, numbers.Real) \
+            or not memory_limit > 0:
+        raise ValueError(f"memory_limit must be a positive number of bytes, got {memory_limit!r}")
     arrays = {}
     for k, v in params.items():
+        raw = np.atleast_1d(np.asarray(v, dtype=object))
+        if raw.size == 0:
+            raise ValueError(f"values of {k!r} are empty: give at least one value")
+        if any(x is None or isinstance(x, (bool, np.bool_, str, bytes)) for x in raw.ravel()):
+            raise ValueError(f"values of {k!r} must be numbers, got {v!r:.80}")
         try:
             arrays[k] = np.atleast_1d(np.asarray(v, dtype=float))
         except (TypeError, ValueError):
@@ -503,6 +539,7 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     n_valid = np.zeros(runs, dtype=np.int64)
     status = np.zeros(runs, dtype=np.int64)
     nfev = np.zeros(runs, dtype=np.int64)
+    Y_max = np.full((runs, c.n_state), np.nan)
     args = (st["t_end"], st["dt"], st["rtol"], st["atol"], st["h_max"], int(max_steps),
             bool(stop_at_takeoff), bool(keep_states))
     done = 0
@@ -512,7 +549,7 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
         t0 = time.perf_counter()
         c.sweep(Y0[done:stop], P[done:stop], *args, G_out[done:stop],
                 S_out[done:stop] if keep_states else S_out, n_valid[done:stop],
-                status[done:stop], nfev[done:stop])
+                status[done:stop], nfev[done:stop], Y_max[done:stop])
         elapsed = time.perf_counter() - t0
         # Aim at chunks of about 0.2 s: Ctrl-C is honoured between chunks.
         per_run = max(elapsed, 1e-6) / (stop - done)
@@ -522,7 +559,22 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
             progress(done, runs)
     result = SweepResult(t=np.arange(n_grid) * st["dt"], grf=G_out, n_valid=n_valid,
                          states=S_out if keep_states else None, status=status, nfev=nfev,
-                         params=dict(arrays))
+                         params=dict(arrays), warnings=[[] for _ in range(runs)])
+    check = getattr(model, "implausible_extremes", None)
+    n_q = c.n_state // 2
+    for r in np.flatnonzero(status >= 0):
+        w = result.warnings[r]
+        if check is not None:
+            vals = dict(zip(c.param_names, P[r]))
+            w.extend(check(Y_max[r, :n_q], vals))
+        if not np.any(G_out[r, :n_valid[r]] > 0):
+            w.append(_NO_LOAD)
+    flagged = [int(r) for r in range(runs) if result.warnings[r]]
+    if flagged:
+        warnings.warn(f"sweep of {model.name!r}: {len(flagged)} of {runs} runs are meaningless for "
+                      f"a runner (runs {flagged[:10]}{'...' if len(flagged) > 10 else ''}): "
+                      f"{result.warnings[flagged[0]][0]}; see SweepResult.warnings",
+                      PhysicsWarning, stacklevel=2)
     if (status < 0).any():
         msg = f"sweep of {model.name!r}: " + _failure_summary(status, runs)
         if errors == "raise":
