@@ -563,9 +563,24 @@ class MSDModel(_Declared):
         -------
         list of str
         """
+        return self.implausible_extremes(np.max(result.x, axis=0), self.values())
+
+    def implausible_extremes(self, x_max, values) -> list[str]:
+        """:meth:`implausible` from each body's largest displacement only.
+
+        Parameters
+        ----------
+        x_max : array_like, shape (n,)
+            Largest downward displacement of each body [m].
+        values : mapping
+            Parameter values [SI units].
+
+        Returns
+        -------
+        list of str
+        """
         out = []
-        for j, name in enumerate(self.body_names):
-            d = float(np.max(result.x[:, j]))
+        for name, d in zip(self.body_names, np.asarray(x_max, dtype=float)):
             if d > MAX_BODY_DISPLACEMENT:
                 out.append(f"body {name!r} moved {d:.3g} m below its touchdown position (more "
                            f"than {MAX_BODY_DISPLACEMENT:g} m): the model's elements do not hold "
@@ -655,15 +670,20 @@ class SpringMassRunner(_Declared):
         list of str
         """
         vals = self.values()
-        out = []
-        height = vals["L0"] * math.cos(vals["theta0"]) - result.x[:, 1]
-        if np.min(height) < 0:
-            out.append(f"the mass fell {-np.min(height):.3g} m below the ground")
+        out = self.implausible_extremes(np.max(result.x, axis=0), vals)
         leg = result.forces.get("leg_length")
         if leg is not None and np.min(leg) < MIN_LEG_FRACTION * vals["L0"]:
             out.append(f"the leg was compressed to {np.min(leg) / vals['L0']:.0%} of its rest "
                        f"length (below {MIN_LEG_FRACTION:.0%}): check k_leg")
         return out
+
+    def implausible_extremes(self, x_max, values) -> list[str]:
+        """The mass below the ground, from its largest downward position ``x_max[1]`` [m].
+
+        (The leg-length test of :meth:`implausible` needs the whole motion.)
+        """
+        below = float(x_max[1]) - values["L0"] * math.cos(values["theta0"])
+        return [f"the mass fell {below:.3g} m below the ground"] if below > 0 else []
 
     @property
     def n(self):
