@@ -440,3 +440,183 @@ def test_an_output_too_large_for_memory_is_a_clear_error(monkeypatch):
     with pytest.raises(SimulationError, match=r"output would exceed 2 GiB") as info:
         ri.simulate(hopping(), dt=1e-10)
     assert info.value.status == -6
+
+
+# Review findings: metrics, fit, data, contact, linear, model transforms
+# (metrics itself: tests/test_bad_inputs_metrics.py)
+
+def _review_hop_run():
+    hop = ri.model("hopping-1d")
+    return hop, ri.simulate(hop.with_params(k_ver=15e3), 0.4, dt=5e-4)
+
+
+def test_review_with_gravity_needs_a_bool_and_applies_g():
+    from runimpact import models as MO
+    ms, ln = ri.model("mizrahi-susak"), ri.model("liu-nigg")
+    with pytest.raises(TypeError, match="gravity must be a bool"):
+        MO.with_gravity(ms, gravity="no")
+    assert MO.with_gravity(ln, True, g=1.62).params["g"] == 1.62     # an explicit g is applied
+    assert MO.with_gravity(ms, g=1.62).params["g"] == 1.62
+    assert MO.with_gravity(ln) is ln                                  # no g: unchanged
+    with pytest.raises(ValueError, match="no effect with gravity=False"):
+        MO.with_gravity(ln, False, g=1.62)
+
+
+def test_review_rigid_link_body_must_be_a_name():
+    from runimpact import models as MO
+    with pytest.raises(TypeError, match="body must be a name"):
+        MO.rigid_link(ri.model("liu-nigg"), "m1", "m2", body=5)
+
+
+def test_review_mass_on_contact_names_a_bad_value():
+    from runimpact import contact as C, models as MO
+    with pytest.raises(ValueError, match="parameter 'k' must be a number"):
+        MO.mass_on_contact(C.LinearContact(), {"k": "a", "c": 0.0}, mass=1, velocity=1)
+
+
+def test_review_fit_grf_rejects_time_in_ms_and_flipped_sign():
+    from runimpact import fit as F
+    hop, r = _review_hop_run()
+    with pytest.raises(ValueError, match="milliseconds"):
+        F.fit_grf(hop, r.t * 1000, r.grf, {"k_ver": (5e3, 5e4)}, method="least_squares")
+    with pytest.raises(ValueError, match="sign flipped"):
+        F.fit_grf(hop, r.t, -r.grf, {"k_ver": (5e3, 5e4)}, method="least_squares")
+    with pytest.raises(ValueError, match="f has no positive force"):
+        F.fit_grf(hop, r.t, 0 * r.grf, {"k_ver": (5e3, 5e4)}, method="least_squares")
+
+
+def test_review_fit_grf_flat_cost_is_a_failure():
+    from runimpact import fit as F
+    hop, r = _review_hop_run()
+    res = F.fit_grf(hop, r.t + 1.0, r.grf, {"k_ver": (5e3, 5e4)}, method="least_squares")
+    assert not res.success and "cost is flat" in res.message
+
+
+def test_review_fit_grf_model_transform_and_failure_cost():
+    from runimpact import fit as F
+    hop, r = _review_hop_run()
+    res = F.fit_grf("hopping-1d", r.t, r.grf, {"k_ver": (5e3, 5e4)}, method="least_squares")
+    assert res.params["k_ver"] == pytest.approx(15e3, rel=1e-3)
+    with pytest.raises(TypeError, match="fit_grf needs an MSDModel"):
+        F.fit_grf(ri.model("spring-mass-2d"), r.t, r.grf, {"k_ver": (5e3, 5e4)})
+    with pytest.raises(TypeError, match="transform must return a mapping"):
+        F.fit_grf(hop, r.t, r.grf, {"k": (5e3, 5e4)}, transform=lambda v: 5)
+    for bad in (np.nan, -1.0, 0.0):
+        with pytest.raises(ValueError, match="failure_cost must be a positive finite"):
+            F.fit_grf(hop, r.t, r.grf, {"k_ver": (5e3, 5e4)}, failure_cost=bad)
+
+
+def test_review_bounds_reached_wide_ranges_and_bad_input():
+    from runimpact import fit as F
+    # 3x the lower bound of a wide range is not "at the bound" (log-space test for positive bounds)
+    assert F.bounds_reached({"k": 15000.0}, {"k": (5e3, 8e9)}) == {}
+    assert F.bounds_reached({"k": 5001.0}, {"k": (5e3, 8e9)}) == {"k": "lower"}
+    assert F.bounds_reached({"k": 8e9}, {"k": (5e3, 8e9)}) == {"k": "upper"}
+    with pytest.raises(ValueError, match="inverted"):
+        F.bounds_reached({"a": 1.0}, {"a": (2.0, 0.0)})
+    with pytest.raises(ValueError, match="no value for free parameter 'b'"):
+        F.bounds_reached({"a": 1.0}, {"b": (0, 2)})
+
+
+def test_review_fit_grf_wide_bounds_not_at_bound():
+    from runimpact import fit as F
+    hop, r = _review_hop_run()
+    res = F.fit_grf(hop, r.t, r.grf, {"k_ver": (5e3, 8e9)}, popsize=15, maxiter=30)
+    assert res.params["k_ver"] == pytest.approx(15e3, rel=1e-2) and res.at_bound == []
+
+
+def test_review_curve_rmse_and_onset_validate():
+    from runimpact import fit as F
+    _, r = _review_hop_run()
+    with pytest.raises(ValueError, match="t_ref must be strictly increasing"):
+        F.curve_rmse(r.t, r.grf, r.t[::-1], r.grf[::-1])
+    g = r.grf.copy()
+    g[3] = np.nan
+    with pytest.raises(ValueError, match="f_ref contains 1 NaN"):
+        F.curve_rmse(r.t, r.grf, r.t, g)
+    with pytest.raises(ValueError, match="f must have the same length as t"):
+        F.curve_rmse(r.t, r.grf[:-1], r.t, r.grf)
+    assert F.curve_rmse(r.t, r.grf, r.t, r.grf) == 0.0
+    with pytest.raises(ValueError, match="threshold"):
+        F.onset(r.t, r.grf, np.nan)
+
+
+def test_review_frequency_response_and_modes():
+    from runimpact import linear as L
+    ln = ri.model("liu-nigg")
+    with pytest.raises(ValueError, match="f must not exceed"):
+        L.frequency_response(ln, 1e300, input="m1", output="m4")
+    with pytest.raises(ValueError, match="output must name at least one body"):
+        L.frequency_response(ln, 10.0, input="m1", output=[])
+    with pytest.raises(ValueError, match="output must be a body name"):
+        L.frequency_response(ln, 10.0, input="m1", output=5)
+    with pytest.raises(ValueError, match="i must be a mode index from 0 to 1"):
+        L.modes(ri.model("mizrahi-susak")).shape(9)
+
+
+_LNV = dict(A_c=2.0, a=1e6, b=1.38, c=2e4, d=0.75, e=1.0)
+
+
+def test_review_contact_non_finite_inputs():
+    from runimpact import contact as C
+    with pytest.raises(ValueError, match="'delta' must be finite"):
+        C.LinearContact().force(np.nan, 0.5, k=1.0, c=1.0)
+    with pytest.raises(ValueError, match="'x' must be finite"):
+        C.linearised_stiffness(C.LiuNiggContact(), np.nan, **_LNV)
+    with pytest.raises(ValueError, match="'v_slip' must be finite"):
+        C.smooth_coulomb(np.nan, 0.5, 0.1)
+
+
+def test_review_linearised_stiffness_at_touchdown_is_infinite_for_d_below_1():
+    from runimpact import contact as C
+    assert float(C.linearised_stiffness(C.LiuNiggContact(), 0.0, 0.5, **_LNV)) == math.inf
+    assert float(C.linearised_stiffness(C.LinearContact(), 0.0, 0.0, k=5.0, c=1.0)) == 5.0
+
+
+def test_review_contact_keywords_signs_and_types():
+    from runimpact import contact as C
+    with pytest.raises(TypeError, match=r"unknown parameter\(s\) \['z'\]"):
+        C.LinearContact().force(0.01, 0.5, k=1e4, c=100.0, z=3)
+    for bad in ("a", None):
+        with pytest.raises(ValueError, match="parameter 'k' must be a number"):
+            C.LinearContact().force(0.01, 0.5, k=bad, c=1.0)
+    with pytest.raises(TypeError, match="names must be a mapping"):
+        C.LinearContact(5)
+    with pytest.raises(TypeError, match="law must be a ContactLaw"):
+        C.secant_stiffness("lin", 0.01, k=1.0, c=1.0)
+    with pytest.raises(ValueError, match="parameter 'e' must be a number"):
+        C.hunt_crossley_alpha("0.5", 1.0)
+
+
+def test_review_data_inputs():
+    import dataclasses
+    from runimpact import data as D
+    with pytest.raises(ValueError, match="x needs more than 15 samples"):
+        D.lowpass(np.zeros(5), 300, 50)
+    for bad in (3.54, np.nan, np.inf, True):
+        with pytest.raises(ValueError, match="speed must be 2.5, 3.5 or 4.5"):
+            D.speed_code(bad)
+    with pytest.raises(ValueError, match="subject must be"):
+        D.subject_id(True)
+    with pytest.raises(TypeError, match="path must be a directory name"):
+        D.load_forces(8, 3.5, path=123)
+    with pytest.raises(TypeError, match="trial must be a ForceTrial"):
+        D.stances(None)
+    with pytest.raises(TypeError, match="steps must be Step objects"):
+        D.mean_stance([(np.zeros(3), np.zeros(3))])
+    try:
+        trial = D.load_forces(8, 3.5)
+    except D.DataNotFoundError:
+        pytest.skip("RBDS data not available")
+    with pytest.raises(ValueError, match="speed must be 2.5, 3.5 or 4.5"):
+        D.load_forces(8, 3.54)
+    with pytest.raises(ValueError, match="threshold must be positive"):
+        D.stances(trial, threshold=-1e6)
+    with pytest.raises(TypeError, match="trial must be a ForceTrial"):
+        D.stances(trial.fy)
+    fy = trial.fy.copy()
+    fy[10] = np.nan
+    with pytest.raises(ValueError, match="trial RBDS008 at 3.5 m/s: fy contains 1 NaN.*sample 10"):
+        D.stances(dataclasses.replace(trial, fy=fy))
+    with pytest.raises(ValueError, match="too many"):
+        D.mean_stance(D.stances(trial), n=10**9)

@@ -207,3 +207,66 @@ def test_negative_min_force_is_rejected(value):
         m.impact_transient(t, f, min_force=value)
     with pytest.raises(ValueError, match=r"^min_force\b"):
         m.impact_metrics(t, f, 700.0, min_force=value)
+
+
+# ---------------------------------------------------------------------------
+# Review findings: multi-stance curves, time in ms, truncated stance, overflow
+# ---------------------------------------------------------------------------
+
+_TT = np.linspace(0.0, 1.0, 1001)
+_TWO_STANCES = np.clip(2000.0 * np.sin(2 * np.pi * _TT / 0.5), 0.0, None)
+_T1 = np.linspace(0.0, TC, 251)
+_F1 = 2000.0 * np.sin(np.pi * _T1 / TC)
+
+
+@pytest.mark.parametrize("fn", [
+    lambda t, f: m.effective_contact_time(t, f, MASS),
+    lambda t, f: m.stance_metrics(t, f, MASS),
+    lambda t, f: m.vertical_stiffness_mcmahon(t, f, MASS),
+    lambda t, f: m.leg_stiffness_mcmahon(t, f, MASS, 3.5, 0.94),
+])
+def test_review_two_stances_are_not_merged(fn):
+    with pytest.raises(ValueError, match="more than one stance"):
+        fn(_TT, _TWO_STANCES)
+
+
+@pytest.mark.parametrize("fn", [
+    lambda t, f: m.impact_peak(t, f),
+    lambda t, f: m.stance_metrics(t, f, MASS),
+    lambda t, f: m.loading_rate_20_80(t, f),
+])
+def test_review_time_in_milliseconds_is_rejected(fn):
+    with pytest.raises(ValueError, match=r"t must be in seconds \(is it in milliseconds\?\)"):
+        fn(_T1 * 1000.0, _F1)
+
+
+def test_review_morin_contact_time_in_milliseconds_is_rejected():
+    with pytest.raises(ValueError, match="contact_time.*milliseconds"):
+        m.morin_sine(MASS, 250.0, 100.0)
+    with pytest.raises(ValueError, match="contact_time.*milliseconds"):
+        m.leg_compression(0.05, 3.5, 250.0, 0.94)
+    assert m.morin_sine(MASS, 0.25, 0.1).k_vert > 0
+
+
+def test_review_truncated_stance_warns():
+    t = _T1[:201]
+    with pytest.warns(RuntimeWarning, match="stance is truncated"):
+        m.stance_metrics(t, _F1[:201], MASS)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        m.stance_metrics(_T1, _F1, MASS)        # a complete stance: no warning
+
+
+def test_review_overflow_raises():
+    with pytest.raises(ValueError, match="^f: the loading rate overflows"):
+        m.loading_rate_max(_T1, 1e308 * np.sin(np.pi * _T1 / TC))
+    with pytest.raises(ValueError, match="^f: the impulse overflows"):
+        m.impulse(_T1, 1e308 * np.ones(251))
+
+
+def test_review_peak_and_acceleration_types():
+    with pytest.raises(ValueError, match="peak must be a Peak"):
+        m.loading_rate_20_80(_T1, _F1, peak=1500.0)
+    with pytest.raises(ValueError, match="^a must be a number"):
+        m.in_g("x")

@@ -72,6 +72,43 @@ __all__ = [
 ]
 
 
+def _number(where: str, name: str, v) -> float:
+    """``v`` as a float, or a ValueError naming the parameter (booleans, strings, None rejected)."""
+    if isinstance(v, (bool, np.bool_, str, bytes)) or v is None:
+        raise ValueError(f"{where}parameter {name!r} must be a number, got {v!r}")
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}parameter {name!r} must be a number, got {v!r:.60}") from None
+
+
+def _finite_array(where: str, name: str, v) -> np.ndarray:
+    """``v`` as a float array of finite values, or a ValueError naming the argument."""
+    if isinstance(v, (str, bytes)) or v is None:
+        raise ValueError(f"{where}{name!r} must be a number or an array of numbers, got {v!r}")
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}{name!r} must be a number or an array of numbers, got {v!r:.60}") from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{where}{name!r} must be finite, got {v!r:.60}")
+    return a
+
+
+def _law_values(law, values, where: str):
+    """Check that ``values`` hold no keyword the law does not use."""
+    unknown = [k for k in values if k not in law.parameters]
+    if unknown:
+        raise TypeError(f"{where}: unknown parameter(s) {unknown} for {type(law).__name__}; its "
+                        f"parameters are {list(law.parameters)}")
+
+
+def _check_law(law, where: str):
+    if not isinstance(law, ContactLaw):
+        raise TypeError(f"{where}: law must be a ContactLaw (e.g. contact.LinearContact()), got "
+                        f"{type(law).__name__} {law!r:.60}")
+
+
 def _positive_part(x):
     return sm.Max(x, 0)
 
@@ -102,6 +139,13 @@ class _NamedLaw:
     linear: ClassVar[bool] = False
 
     def __post_init__(self):
+        if not isinstance(self.names, Mapping):
+            raise TypeError(f"{type(self).__name__}: names must be a mapping role -> model parameter "
+                            f"name (e.g. {{'k': 'k1'}}), got {type(self.names).__name__} {self.names!r}")
+        bad = [v for v in self.names.values() if not isinstance(v, str)]
+        if bad:
+            raise TypeError(f"{type(self).__name__}: names must map roles to parameter names (str), "
+                            f"got {bad[0]!r}")
         unknown = set(self.names) - set(self.roles)
         if unknown:
             raise ValueError(
@@ -123,9 +167,9 @@ class _NamedLaw:
             name = self.param(role)
             if name not in values:
                 raise ValueError(f"contact law {type(self).__name__} needs parameter {name!r}")
-            v = values[name]
+            v = _number("", name, values[name])
             if not np.isfinite(v):
-                raise ValueError(f"parameter {name!r} must be finite, got {v!r}")
+                raise ValueError(f"parameter {name!r} must be finite, got {values[name]!r}")
         self._validate({role: float(values[self.param(role)]) for role in self.roles})
 
     def _validate(self, p):
@@ -186,13 +230,17 @@ class ContactLaw(_NamedLaw):
         numpy.ndarray
             Contact force, F [N] (never negative).
         """
+        where = f"{type(self).__name__}.force"
         self.validate(values)
+        _law_values(self, values, where)
+        delta = _finite_array(f"{where}: ", "delta", delta)
+        rate = _finite_array(f"{where}: ", "rate", rate)
         x, v = sm.symbols("x v", real=True)
         symbols = {n: sm.Symbol(n) for n in self.parameters}
         expr = self.expression(x, v, symbols)
         f = sm.lambdify((x, v, *symbols.values()), expr, modules="numpy")
-        args = [values[n] for n in self.parameters]
-        d, r = np.broadcast_arrays(np.asarray(delta, dtype=float), np.asarray(rate, dtype=float))
+        args = [float(values[n]) for n in self.parameters]
+        d, r = np.broadcast_arrays(delta, rate)
         with np.errstate(invalid="ignore", divide="ignore"):
             out = f(d, r, *args)
         return np.broadcast_to(np.asarray(out, dtype=float), d.shape).copy()
@@ -278,7 +326,10 @@ class KluteBergeContact(ContactLaw):
     ------------------
     a : stiffness coefficient [N/m^b], >= 0
     b : stiffness exponent [-], > 0
-    c : damping coefficient [N s^e/m^(d+e)]
+    c : damping coefficient [N s^e/m^(d+e)]; ``c > 0`` dissipates.  ``c < 0``
+        is accepted: the shoes study uses it for the literal reading of
+        Wright et al.'s printed ``c`` (:class:`WrightContact` is this law
+        with ``c -> -f c`` and rejects the energy-adding sign itself)
     d : damping displacement exponent [-], > 0
     e : velocity exponent [-], > 0
     """
@@ -685,11 +736,14 @@ class AllenHorizontalContact(_NamedLaw):
 
     def force(self, s, s_rate, normal, **values):
         """Horizontal force R_x [N] (numeric); ``normal`` is R_z [N], >= 0."""
+        where = "AllenHorizontalContact.force"
         self.validate(values)
-        n = np.asarray(normal, dtype=float)
+        _law_values(self, values, where)
+        n = _finite_array(f"{where}: parameter ", "normal", normal)
         if np.any(n < 0):
             raise ValueError("AllenHorizontalContact: parameter 'normal' (R_z [N]) must be >= 0")
-        s_, r_, n_ = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(s_rate, dtype=float), n)
+        s_, r_, n_ = np.broadcast_arrays(_finite_array(f"{where}: ", "s", s),
+                                         _finite_array(f"{where}: ", "s_rate", s_rate), n)
         k4, k5, k6 = (float(values[self.param(r)]) for r in self.roles)
         return (-(k4 * s_ + k5 * s_ * np.abs(s_)) - k6 * np.abs(s_) * r_) * n_
 
@@ -772,16 +826,21 @@ def smooth_coulomb(v_slip, mu, v_ref, normal=1.0):
         Friction force F_x [N], opposing the slip.
     """
     symbolic = any(isinstance(a, sm.Basic) for a in (v_slip, mu, v_ref, normal))
-    if not isinstance(mu, sm.Basic) and not (math.isfinite(mu) and mu >= 0):
-        raise ValueError(f"smooth_coulomb: parameter 'mu' must be >= 0, got {mu!r}")
-    if not isinstance(v_ref, sm.Basic) and not (math.isfinite(v_ref) and v_ref > 0):
-        raise ValueError(f"smooth_coulomb: parameter 'v_ref' must be > 0 [m/s], got {v_ref!r}")
+    if not isinstance(mu, sm.Basic):
+        mu = _number("smooth_coulomb: ", "mu", mu)
+        if not (math.isfinite(mu) and mu >= 0):
+            raise ValueError(f"smooth_coulomb: parameter 'mu' must be >= 0, got {mu!r}")
+    if not isinstance(v_ref, sm.Basic):
+        v_ref = _number("smooth_coulomb: ", "v_ref", v_ref)
+        if not (math.isfinite(v_ref) and v_ref > 0):
+            raise ValueError(f"smooth_coulomb: parameter 'v_ref' must be > 0 [m/s], got {v_ref!r}")
     if symbolic:
         return -mu * normal * sm.tanh(v_slip / v_ref)
-    n = np.asarray(normal, dtype=float)
+    n = _finite_array("smooth_coulomb: parameter ", "normal", normal)
     if np.any(n < 0):
         raise ValueError("smooth_coulomb: parameter 'normal' (F_z [N]) must be >= 0")
-    out = -mu * n * np.tanh(np.asarray(v_slip, dtype=float) / v_ref)
+    v_slip = _finite_array("smooth_coulomb: parameter ", "v_slip", v_slip)
+    out = -mu * n * np.tanh(v_slip / v_ref)
     return float(out) if np.ndim(out) == 0 else out
 
 
@@ -806,6 +865,8 @@ def hunt_crossley_alpha(e, v_impact, variant="hunt-crossley"):
     float
         alpha [s/m].
     """
+    e = _number("hunt_crossley_alpha: ", "e", e)
+    v_impact = _number("hunt_crossley_alpha: ", "v_impact", v_impact)
     if not (math.isfinite(e) and 0 < e <= 1):
         raise ValueError(f"hunt_crossley_alpha: parameter 'e' must be in (0, 1], got {e!r}")
     if not (math.isfinite(v_impact) and v_impact > 0):
@@ -911,19 +972,45 @@ def linearised_stiffness(law: ContactLaw, x, v=0.0, **values):
     Returns
     -------
     numpy.ndarray
-        dF/dx [N/m]; 0 where the force is clipped at zero.
+        dF/dx [N/m]; 0 where the force is clipped at zero; ``inf`` (or
+        ``-inf``) at ``x = 0`` where the right-hand derivative diverges.
+
+    Raises
+    ------
+    TypeError
+        For a ``law`` that is not a :class:`ContactLaw` or a keyword that is
+        not one of its parameters.
+    ValueError
+        For invalid parameters or a non-finite ``x`` or ``v``.
     """
+    _check_law(law, "linearised_stiffness")
     law.validate(values)
+    _law_values(law, values, "linearised_stiffness")
+    xa = _finite_array("linearised_stiffness: ", "x", x)
+    va = _finite_array("linearised_stiffness: ", "v", v)
     f = _tangent_function(law)
     args = [float(values[n]) for n in law.parameters]
-    d, r = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(v, dtype=float))
+    d, r = np.broadcast_arrays(xa, va)
+
+    def at(xi, vi):
+        try:
+            return f(xi, vi, *args)
+        except (ZeroDivisionError, OverflowError):
+            return math.inf
+
     out = np.zeros(d.shape)
     for idx in np.ndindex(d.shape):
-        if d[idx] >= 0:
-            try:
-                out[idx] = f(max(float(d[idx]), _TINY), float(r[idx]), *args)
-            except (ZeroDivisionError, OverflowError):
-                out[idx] = math.inf
+        xi, vi = float(d[idx]), float(r[idx])
+        if xi > 0:
+            out[idx] = at(xi, vi)
+        elif xi == 0:
+            # right-hand limit: the slope at 1e-12 m, unless it still grows towards x -> 0+
+            # (an exponent below 1), where the derivative is infinite
+            near, nearer = at(_TINY, vi), at(_TINY * 1e-6, vi)
+            if math.isfinite(near) and abs(nearer) > abs(near) * (1.0 + 1e-6) + 1e-300:
+                out[idx] = math.copysign(math.inf, nearer)
+            else:
+                out[idx] = near
     return out
 
 
@@ -943,7 +1030,8 @@ def secant_stiffness(law: ContactLaw, x, **values):
     numpy.ndarray
         F(x, v=0) / x [N/m].
     """
-    d = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(d)) or np.any(d <= 0):
+    _check_law(law, "secant_stiffness")
+    d = _finite_array("secant_stiffness: parameter ", "x", x)
+    if np.any(d <= 0):
         raise ValueError(f"secant_stiffness: parameter 'x' (compression [m]) must be > 0, got {x!r}")
     return law.force(d, 0.0, **values) / d

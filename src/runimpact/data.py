@@ -103,6 +103,8 @@ FORCE_RATE = 300.0
 MARKER_RATE = 150.0
 #: Default low-pass cutoff for the vertical force [Hz] (see :func:`lowpass`).
 DEFAULT_CUTOFF = 50.0
+#: Largest number of samples (points times steps) of :func:`mean_stance`.
+MAX_MEAN_SAMPLES = 10_000_000
 
 _FORCE_HEADER = ["Time", "Fx", "Fy", "Fz", "COPx", "COPy", "COPz", "Ty"]
 _WHERE = (
@@ -164,6 +166,9 @@ def data_dir(path: str | os.PathLike | None = None) -> Path:
         the default places exists.
     """
     if path is not None:
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"path must be a directory name (str or path-like) or None, got "
+                            f"{type(path).__name__} {path!r:.60}")
         p = Path(path).expanduser()
         if not p.is_dir():
             raise DataNotFoundError(f"RBDS data directory {str(p)!r} (path argument) does not exist. {_WHERE}")
@@ -196,6 +201,8 @@ def _file(name: str, path) -> Path:
 
 
 def _subject_id(subject) -> str:
+    if isinstance(subject, (bool, np.bool_)):
+        raise ValueError(f"subject must be like 'RBDS008' or 8, got {subject!r}")
     if isinstance(subject, (int, np.integer)):
         n = int(subject)
     else:
@@ -211,14 +218,17 @@ def _subject_id(subject) -> str:
 
 
 def _speed_code(speed) -> str:
+    message = f"speed must be 2.5, 3.5 or 4.5 (m/s), got {speed!r}"
+    if isinstance(speed, (bool, np.bool_)):
+        raise ValueError(message)
     try:
         v = float(speed)
     except (TypeError, ValueError):
-        raise ValueError(f"speed must be 2.5, 3.5 or 4.5 (m/s), got {speed!r}") from None
-    code = int(round(v * 10))
-    if code not in (25, 35, 45):
-        raise ValueError(f"speed must be 2.5, 3.5 or 4.5 (m/s), got {speed!r}")
-    return f"{code:02d}"
+        raise ValueError(message) from None
+    for code in (25, 35, 45):
+        if abs(v - code / 10.0) <= 1e-9:         # the data set's speeds only, no rounding
+            return f"{code:02d}"
+    raise ValueError(message)
 
 
 # ---------------------------------------------------------------------------
@@ -521,6 +531,11 @@ def lowpass(x, fs: float, cutoff: float, order: int = 4) -> np.ndarray:
     if int(order) != order or order < 1:
         raise ValueError(f"order must be a positive integer, got {order!r}")
     sos = signal.butter(int(order), cutoff, btype="lowpass", fs=fs, output="sos")
+    # sosfiltfilt's default edge padding; the signal must be longer
+    padlen = 3 * (2 * len(sos) + 1 - min(int((sos[:, 2] == 0).sum()), int((sos[:, 5] == 0).sum())))
+    if x.shape[0] <= padlen:
+        raise ValueError(f"x needs more than {padlen} samples for a zero-lag filter of order "
+                         f"{int(order)}, got {x.shape[0]}")
     return signal.sosfiltfilt(sos, x, axis=0)
 
 
@@ -578,7 +593,7 @@ def stances(
     trial : ForceTrial
         The trial (:func:`load_forces`).
     threshold : float, optional
-        Force threshold, F_thr [N], default 50 N (the treadmill's flight-phase
+        Force threshold, F_thr [N], > 0, default 50 N (the treadmill's flight-phase
         noise of the raw signal is about +-40 N).
     min_duration : float, optional
         Shortest accepted contact, [s], default 0.1 s.
@@ -591,10 +606,17 @@ def stances(
     -------
     list of Step
     """
-    threshold = metrics._finite("threshold", threshold)
+    if not isinstance(trial, ForceTrial):
+        raise TypeError(f"trial must be a ForceTrial (from load_forces), got {type(trial).__name__}")
+    threshold = metrics._positive("threshold", threshold)
     min_duration = metrics._nonnegative("min_duration", min_duration)
     t = np.asarray(trial.t, dtype=float)
     fy = np.asarray(trial.fy, dtype=float)
+    for name, a in (("t", t), ("fy", fy)):
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            raise ValueError(f"trial {trial.subject} at {trial.speed} m/s: {name} contains "
+                             f"{bad.size} NaN or infinite value(s), the first at sample {int(bad[0])}")
     if cutoff is not None:
         fy = lowpass(fy, trial.fs, cutoff, order)
     n = t.size
@@ -691,15 +713,25 @@ def mean_stance(
     steps = list(steps)
     if not steps:
         raise ValueError("steps must contain at least one step")
+    bad = [k for k, s in enumerate(steps) if not isinstance(s, Step)]
+    if bad:
+        raise TypeError(f"steps must be Step objects (from stances); item {bad[0]} is "
+                        f"{type(steps[bad[0]]).__name__}")
     tcs = np.array([s.contact_time for s in steps])
     if time_base == "normalised":
-        if int(n) != n or n < 2:
+        if isinstance(n, bool) or int(n) != n or n < 2:
             raise ValueError(f"n must be an integer >= 2, got {n!r}")
+        if n * len(steps) > MAX_MEAN_SAMPLES:
+            raise ValueError(f"n = {n} points for {len(steps)} steps is too many "
+                             f"(more than {MAX_MEAN_SAMPLES:.0e} samples in all)")
         x = np.linspace(0.0, 100.0, int(n))
         curves = np.array([np.interp(x / 100.0 * s.contact_time, s.t, s.f) for s in steps])
         count = np.full(x.size, len(steps))
     elif time_base == "absolute":
         dt = 1.0 / FORCE_RATE if dt is None else metrics._positive("dt", dt)
+        if tcs.max() / dt * len(steps) > MAX_MEAN_SAMPLES:
+            raise ValueError(f"dt = {dt:g} s gives too many points for {len(steps)} steps of up to "
+                             f"{tcs.max():.3g} s (more than {MAX_MEAN_SAMPLES:.0e} samples in all)")
         x = dt * np.arange(int(np.floor(tcs.max() / dt + 1e-9)) + 1)
         curves = np.full((len(steps), x.size), np.nan)
         for k, s in enumerate(steps):

@@ -369,7 +369,11 @@ class Modes:
         """
         if normalise not in ("mass", "max"):
             raise ValueError(f"normalise must be 'mass' or 'max', got {normalise!r}")
-        phi = self.shapes[:, i]
+        n = len(self.frequencies)
+        if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)) or not 0 <= i < n:
+            raise ValueError(f"i must be a mode index from 0 to {n - 1} (the model has {n} modes), "
+                             f"got {i!r}")
+        phi = self.shapes[:, int(i)]
         if normalise == "max":
             phi = phi / np.max(np.abs(phi))
         return dict(zip(self.bodies, (float(v) for v in phi)))
@@ -477,12 +481,23 @@ def modes(model: MSDModel, *, fixed: str | Sequence[str] | None = None) -> Modes
 # ---------------------------------------------------------------------------
 # frequency response
 # ---------------------------------------------------------------------------
+#: Highest excitation frequency accepted [Hz]: far above any mode of a body
+#: model, and low enough that w**2 times a mass does not overflow.
+MAX_FREQUENCY = 1e9
+
+
 def _frequencies(f) -> np.ndarray:
-    arr = np.asarray(f, dtype=float)
+    try:
+        arr = np.asarray(f, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"f must be a number or a 1-D array of frequencies [Hz], got {f!r:.60}") from None
     if arr.ndim > 1:
         raise ValueError(f"f must be a number or a 1-D array of frequencies [Hz], got shape {arr.shape}")
     if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr < 0):
         raise ValueError("f must hold finite, non-negative frequencies [Hz]")
+    if np.any(arr > MAX_FREQUENCY):
+        raise ValueError(f"f must not exceed {MAX_FREQUENCY:g} Hz (got {float(np.max(arr)):g} Hz): the "
+                         f"response of the model's matrices is not computable in floating point there")
     return np.atleast_1d(arr)
 
 
@@ -576,7 +591,19 @@ def frequency_response(model: MSDModel, f, *, input: str, output: str | Sequence
     X, w, _ = _all_displacements(model, f, input)
     known = list(model.body_names) + [GROUND]
     single = isinstance(output, str)
-    outs = list(model.body_names) if output is None else ([output] if single else list(output))
+    if output is None:
+        outs = list(model.body_names)
+    elif single:
+        outs = [output]
+    else:
+        try:
+            outs = list(output)
+        except TypeError:
+            raise ValueError(f"output must be a body name or a sequence of body names of "
+                             f"{model.name!r} ({known}), got {output!r}") from None
+        if not outs:
+            raise ValueError(f"output must name at least one body of {model.name!r} ({known}); "
+                             f"got an empty sequence (None: every body)")
     for o in outs:
         if o not in known:
             raise ValueError(f"output: model {model.name!r} has no body {o!r}; bodies are {known}")
@@ -586,6 +613,9 @@ def frequency_response(model: MSDModel, f, *, input: str, output: str | Sequence
     ref = X[relative_to] if relative_to is not None else 0.0
     factor = (1j * w) ** _QUANTITIES[quantity]
     res = np.stack([factor * (X[o] - ref) for o in outs], axis=1)
+    if not np.all(np.isfinite(res)):
+        raise ValueError(f"f: the response of {model.name!r} is not finite up to "
+                         f"{float(np.max(w)) / (2 * math.pi):g} Hz (floating-point overflow)")
     return res[:, 0] if single else res
 
 

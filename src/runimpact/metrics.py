@@ -72,6 +72,7 @@ References
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import asdict, dataclass
 from typing import NamedTuple
 
@@ -122,6 +123,17 @@ __all__ = [
 IMPACT_MIN_PROMINENCE = 0.02
 #: Default latest time of the impact peak after touchdown [s].
 IMPACT_MAX_TIME = 0.1
+#: Longest plausible stance [s]: a curve whose force stays up longer is
+#: rejected (its time is most likely in milliseconds, not seconds).  Running
+#: and hopping stances last 0.1--0.4 s, a slow walk's about 1 s.
+MAX_STANCE_TIME = 2.0
+#: :func:`stance_metrics` warns that a stance is truncated (the record ends
+#: before take-off) when its last force exceeds both the threshold and this
+#: fraction of its maximum (a stance cut at a 50 N threshold ends near 3 %).
+TRUNCATED_FRACTION = 0.1
+#: Force level [N] that separates contact from flight in the stance checks
+#: (the smaller of this and 5 % of the curve's maximum).
+STANCE_LEVEL = 20.0
 
 
 # ---------------------------------------------------------------------------
@@ -238,7 +250,52 @@ def _grf(t, f, name: str = "f") -> tuple[np.ndarray, np.ndarray]:
             f"reaction force is positive upward; is its sign flipped?")
     if fmax <= 0.0:
         raise ValueError(f"{name} has no positive force (max {fmax:.4g} N): not a stance curve")
+    _check_stance_duration(t, f, name)
     return t, f
+
+
+def _contact_time(contact_time) -> float:
+    tc = _positive("contact_time", contact_time)
+    if tc > MAX_STANCE_TIME:
+        raise ValueError(
+            f"contact_time = {tc:g} s is longer than any plausible stance ({MAX_STANCE_TIME:g} s): "
+            f"it must be in seconds (is it in milliseconds?)")
+    return tc
+
+
+def _segments(f: np.ndarray, level: float) -> list[tuple[int, int]]:
+    above = np.concatenate([[False], f > level, [False]])
+    edges = np.diff(above.astype(np.int8))
+    return list(zip(np.nonzero(edges == 1)[0].tolist(), np.nonzero(edges == -1)[0].tolist()))
+
+
+def _stance_level(f: np.ndarray, threshold: float = STANCE_LEVEL) -> float:
+    return min(float(threshold), 0.05 * float(np.max(f)))
+
+
+def _check_stance_duration(t: np.ndarray, f: np.ndarray, name: str = "f") -> None:
+    """Raise when the force stays above the stance level longer than MAX_STANCE_TIME."""
+    segs = _segments(f, _stance_level(f))
+    if not segs:
+        return
+    longest = max(float(t[b - 1] - t[a]) for a, b in segs)
+    if longest > MAX_STANCE_TIME:
+        raise ValueError(
+            f"t: the stance of {name} lasts {longest:.4g} s, longer than any plausible stance "
+            f"({MAX_STANCE_TIME:g} s): t must be in seconds (is it in milliseconds?)")
+
+
+def _one_stance(t: np.ndarray, f: np.ndarray, threshold: float = STANCE_LEVEL,
+                name: str = "f") -> None:
+    """Raise when the curve holds more than one stance (:func:`stance_phases`)."""
+    level = _stance_level(f, threshold)
+    segs = stance_phases(t, f, level)
+    if len(segs) > 1:
+        starts = ", ".join(f"{t[a]:.4g}" for a, _ in segs[:5])
+        raise ValueError(
+            f"{name} holds more than one stance ({len(segs)} segments above {level:.4g} N, starting "
+            f"at t = {starts} s): cut the record into single stances first (metrics.stance_phases, "
+            f"runimpact.data.stances)")
 
 
 def _crossing_up(t: np.ndarray, f: np.ndarray, level: float, stop: int) -> float:
@@ -583,8 +640,13 @@ def loading_rate_max(t, f, *, until: float | None = None) -> float:
     mask = t <= until
     if not np.any(mask):
         raise ValueError(f"until must not precede t[0] ({until} < {t[0]})")
-    dfdt = np.gradient(f, t)
-    return float(np.max(dfdt[mask]))
+    with np.errstate(over="ignore", invalid="ignore"):
+        dfdt = np.gradient(f, t)
+    rate = float(np.max(dfdt[mask]))
+    if not math.isfinite(rate):
+        raise ValueError(f"f: the loading rate overflows (|f| up to {float(np.max(np.abs(f))):.4g} N); "
+                         f"is f in newtons?")
+    return rate
 
 
 def loading_rate_mean(t, f, t0: float, t1: float) -> float:
@@ -653,6 +715,9 @@ def loading_rate_20_80(t, f, *, peak: Peak | None = None) -> float:
     t, f = _grf(t, f)
     if peak is None:
         peak = _rise_peak(t, f)[0]
+    elif not isinstance(peak, Peak):
+        raise ValueError(f"peak must be a Peak (e.g. from impact_peak) or None, got "
+                         f"{type(peak).__name__} {peak!r}")
     i_p = int(peak.index)
     if i_p == 0:
         raise ValueError("peak lies at touchdown (index 0): the force has no rise to a peak")
@@ -831,7 +896,12 @@ def impulse(t, f) -> float:
         Impulse, J [N s].
     """
     t, f = _curve(t, f)
-    return float(integrate.trapezoid(f, t))
+    with np.errstate(over="ignore", invalid="ignore"):
+        J = float(integrate.trapezoid(f, t))
+    if not math.isfinite(J):
+        raise ValueError(f"f: the impulse overflows (|f| up to {float(np.max(np.abs(f))):.4g} N); "
+                         f"is f in newtons?")
+    return J
 
 
 def stance_phases(t, f, threshold: float = 20.0) -> list[tuple[int, int]]:
@@ -960,6 +1030,7 @@ def effective_contact_time(t, f, mass: float, *, g: float = G) -> float:
     t, f = _grf(t, f)
     mass = _positive("mass", mass)
     g = _positive("g", g)
+    _one_stance(t, f)
     times = stance_phase_times(t, f, mass * g)
     if not times:
         return 0.0
@@ -1014,7 +1085,10 @@ def in_g(a, *, g: float = G):
         Acceleration [g].
     """
     g = _positive("g", g)
-    a_arr = np.asarray(a, dtype=float)
+    try:
+        a_arr = np.asarray(a, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"a must be a number or an array of numbers [m/s^2], got {a!r}") from None
     if not np.all(np.isfinite(a_arr)):
         raise ValueError("a contains NaN or infinite values")
     out = a_arr / g
@@ -1250,6 +1324,7 @@ def vertical_stiffness_mcmahon(
         Vertical stiffness, k_vert [N/m].
     """
     t, f = _grf(t, f)
+    _one_stance(t, f)
     _, dy, _ = _com_drop(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     return float(np.max(f)) / dy
 
@@ -1281,7 +1356,7 @@ def leg_compression(dy: float, speed: float, contact_time: float, leg_length: fl
     """
     dy = _positive("dy", dy)
     speed = _nonnegative("speed", speed)
-    contact_time = _positive("contact_time", contact_time)
+    contact_time = _contact_time(contact_time)
     leg_length = _positive("leg_length", leg_length)
     s = speed * contact_time / (2.0 * leg_length)
     if s >= 1.0:
@@ -1340,6 +1415,7 @@ def leg_stiffness_mcmahon(
         Leg stiffness, k_leg [N/m].
     """
     t, f = _grf(t, f)
+    _one_stance(t, f)
     _, dy, _ = _com_drop(t, f, mass, v0=v0, flight_time=flight_time, g=g)
     tc = float(t[-1] - t[0]) if contact_time is None else _positive("contact_time", contact_time)
     dL = leg_compression(dy, speed, tc, leg_length)
@@ -1454,7 +1530,7 @@ def morin_sine(
         ``(f_max [N], dy [m], k_vert [N/m], dL [m] or None, k_leg [N/m] or None)``.
     """
     mass = _positive("mass", mass)
-    tc = _positive("contact_time", contact_time)
+    tc = _contact_time(contact_time)
     tf = _nonnegative("flight_time", flight_time)
     g = _positive("g", g)
     f_max = mass * g * (math.pi / 2.0) * (tf / tc + 1.0)
@@ -1592,8 +1668,17 @@ def stance_metrics(
     t, f = _grf(t, f)
     mass = _positive("mass", mass)
     g = _positive("g", g)
+    threshold = _finite("threshold", threshold)
     if (speed is None) != (leg_length is None):
         raise ValueError("speed and leg_length must be given together")
+    _one_stance(t, f, threshold)
+    fmax = float(np.max(f))
+    if f[-1] > max(threshold, TRUNCATED_FRACTION * fmax):
+        warnings.warn(
+            f"stance_metrics: the stance is truncated: f ends at {float(f[-1]):.4g} N "
+            f"({float(f[-1]) / fmax:.0%} of its maximum) at t = {float(t[-1]):.4g} s, before "
+            f"take-off; the contact time, impulse and stiffness refer to the part recorded",
+            RuntimeWarning, stacklevel=2)
     bw = mass * g
     ip = impact_peak(t, f)
     ap = active_peak(t, f, impact=ip)

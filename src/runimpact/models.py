@@ -712,52 +712,73 @@ def _require_msd(m, what: str) -> None:
         raise TypeError(f"m must be an MSDModel for {what}, got {type(m).__name__}")
 
 
-def with_gravity(m: MSDModel, gravity: bool = True, *, g: float = G) -> MSDModel:
+def with_gravity(m: MSDModel, gravity: bool = True, *, g: float | None = None) -> MSDModel:
     """The model with the weights acting (or not), everything else unchanged.
 
     Switches the weights ``W_i = m_i g`` of the equations on or off.  When
     gravity is switched on and the model has no parameter ``g``, one is
-    added with the value ``g``; an existing ``g`` keeps its value.  The
-    title says which variant it is and a note is appended.
+    added, with the value ``g`` (default :data:`runimpact.constants.G`).
+    A ``g`` given explicitly is always applied: it also sets an existing
+    parameter ``g`` (e.g. ``with_gravity(ri.model("liu-nigg"), g=1.62)``, a
+    model already with gravity, on the Moon); without ``g`` an existing
+    parameter keeps its value.  The title says which variant it is and a
+    note is appended.
 
     Parameters
     ----------
     m : MSDModel
         The model.
     gravity : bool, optional
-        Whether the weights act.
-    g : float, optional
-        Gravitational acceleration, g [m/s^2] (> 0), used only when a
-        parameter ``g`` is added.
+        Whether the weights act (``True`` or ``False``; other values are
+        rejected, so that ``gravity="no"`` does not switch gravity on).
+    g : float or None, optional
+        Gravitational acceleration, g [m/s^2] (> 0); only with
+        ``gravity=True``.
 
     Returns
     -------
     MSDModel
-        ``m`` itself when it already has the requested gravity.
+        ``m`` itself when it already has the requested gravity and no ``g``
+        is given.
 
     Raises
     ------
     TypeError
-        If ``m`` is not an MSDModel.
+        If ``m`` is not an MSDModel, or ``gravity`` is not a bool.
     ValueError
-        If ``g`` is not a positive number.
+        If ``g`` is not a positive number, or is given with ``gravity=False``.
     """
     _require_msd(m, "with_gravity")
-    try:
-        g_val = float(g)
-    except (TypeError, ValueError):
-        raise ValueError(f"g must be a number [m/s^2], got {g!r}") from None
-    if not (math.isfinite(g_val) and g_val > 0.0):
-        raise ValueError(f"g must be a positive number [m/s^2], got {g!r}")
-    if bool(m.gravity) == bool(gravity):
-        return m
-    params = m.parameters
-    if gravity and "g" not in m.params:
-        params = params + (Parameter("g", g_val, "m/s^2", "gravitational acceleration", 0.0),)
-    what = "with gravity, W = [m_i g]" if gravity else "without gravity, W = 0"
-    return dataclasses.replace(
-        m, gravity=bool(gravity), parameters=params, title=f"{m.title} ({what})",
-        notes=m.notes + (f"Variant built by with_gravity(): {what}.",))
+    if not isinstance(gravity, (bool, np.bool_)):
+        raise TypeError(f"gravity must be a bool (True or False), got {type(gravity).__name__} "
+                        f"{gravity!r}")
+    gravity = bool(gravity)
+    g_val = None
+    if g is not None:
+        if isinstance(g, (bool, np.bool_)):
+            raise ValueError(f"g must be a number [m/s^2], got {g!r}")
+        try:
+            g_val = float(g)
+        except (TypeError, ValueError):
+            raise ValueError(f"g must be a number [m/s^2], got {g!r}") from None
+        if not (math.isfinite(g_val) and g_val > 0.0):
+            raise ValueError(f"g must be a positive number [m/s^2], got {g!r}")
+        if not gravity:
+            raise ValueError(f"g = {g!r} has no effect with gravity=False: give g only with "
+                             f"gravity=True")
+    out = m
+    if bool(m.gravity) != gravity:
+        params = m.parameters
+        if gravity and "g" not in m.params:
+            params = params + (Parameter("g", G if g_val is None else g_val, "m/s^2",
+                                         "gravitational acceleration", 0.0),)
+        what = "with gravity, W = [m_i g]" if gravity else "without gravity, W = 0"
+        out = dataclasses.replace(
+            m, gravity=gravity, parameters=params, title=f"{m.title} ({what})",
+            notes=m.notes + (f"Variant built by with_gravity(): {what}.",))
+    if g_val is not None and out.params["g"] != g_val:
+        out = out.with_params(g=g_val)
+    return out
 
 
 @dataclass(frozen=True, repr=False)
@@ -937,6 +958,12 @@ def rigid_link(m: MSDModel, lower: str, upper: str, *, body: str, velocity: str 
         velocities differ, or a new name clashes with one still in use.
     """
     _require_msd(m, "rigid_link")
+    for which, v, optional in (("lower", lower, False), ("upper", upper, False), ("body", body, False),
+                               ("velocity", velocity, True), ("label", label, True),
+                               ("name", name, True), ("title", title, True)):
+        if not isinstance(v, str) and not (optional and v is None):
+            raise TypeError(f"{which} must be a name (str){' or None' if optional else ''}, got "
+                            f"{type(v).__name__} {v!r}")
     names = m.body_names
     for which, b in (("lower", lower), ("upper", upper)):
         if b not in names:
@@ -1044,6 +1071,7 @@ def mass_on_contact(law: ContactLaw, values: Mapping[str, float], *, mass: float
     if missing or extra:
         raise ValueError(f"values must give exactly the parameters {list(law.parameters)} of "
                          f"{type(law).__name__}; missing {missing}, unknown {extra}")
+    law.validate(values)                 # names a parameter that is not a valid number
     params = [Parameter("m", mass, "kg", label, 0.0, strict=True),
               Parameter("v0", velocity, "m/s", "velocity at first contact", 0.0, strict=True)]
     for p in params:
