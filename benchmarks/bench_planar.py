@@ -20,6 +20,13 @@ the same generated equations:
    foot contact stiffens (x1, x10, x100 the base stiffness and damping), with
    and without the 1 ms step limit, against the implicit ``solve_ivp``
    methods (``LSODA``, ``Radau``) on the same right-hand side.
+4. *Sweeps.*  :func:`runimpact.planar.sweep` of 200 parameter sets against a
+   Python loop of :func:`runimpact.planar.simulate` over the same sets (the
+   largest difference of their GRFs is printed).
+5. *The pin-linked chapter's designed experiment.*  One stance of its truth
+   (angle-driven, three wobbling masses, 12 degrees of freedom) and of its
+   rigid model; one reduced rigid fit (the book's) and one full rigid fit
+   (the stored fits' settings) with :func:`runimpact.fit.fit_planar`.
 
 The model: a sagittal trunk-thigh-shank-foot chain, 11 degrees of freedom
 (free base x, z, trunk angle; hip, knee and ankle driven by quintic splines;
@@ -192,6 +199,50 @@ def main():
               f"{res2[3]:5d} {res2[3] / stance:7.1f} {t2 * 1e3:7.2f}  | "
               f"{s3.nfev:5d} {t3 * 1e3:6.1f} {t3 / t1:5.0f}x | {s4.nfev:5d} {t4 * 1e3:6.1f} {t4 / t1:5.0f}x")
     print("   (ratio: implicit solve_ivp time / compiled DOP5 time with the 1 ms step limit, same rhs)")
+
+    # 4. sweeps -------------------------------------------------------------
+    n_runs = 200
+    k1 = np.linspace(2.5e4, 1.0e5, n_runs)
+    vz = np.linspace(-1.0, -0.6, n_runs)
+    kw = dict(stop_at_takeoff=True, touchdown=True, dt=DT)
+    pl.sweep(m, {"k1f": k1[:2]}, T_END, com_velocity=(5.0, vz[:2]), **kw)
+    t_sw, sw = best(lambda: pl.sweep(m, {"k1f": k1}, T_END, com_velocity=(5.0, vz), **kw), 3)
+    t0 = time.perf_counter()
+    loop = [pl.simulate(m.with_params(k1f=a), T_END, com_velocity=(5.0, b), **kw) for a, b in zip(k1, vz)]
+    t_loop = time.perf_counter() - t0
+    diff = max(np.max(np.abs(sw.grf_z[i, :sw.n_valid[i]] - r.grf_z[:sw.n_valid[i]])) for i, r in enumerate(loop))
+    print(f"\n4. sweep of {n_runs} runs (k1f and touchdown velocity varied, to take-off)")
+    print(f"   planar.sweep            : {t_sw:7.3f} s  ({t_sw / n_runs * 1e3:.2f} ms per run, "
+          f"{numba.get_num_threads()} threads)")
+    print(f"   loop of planar.simulate : {t_loop:7.3f} s  -> ratio {t_loop / t_sw:.1f}x; "
+          f"largest GRF difference {diff:.1e} N")
+
+    # 5. the pin-linked chapter's designed experiment ------------------------
+    import warnings
+
+    from runimpact import fit
+    from runimpact.studies import pin_linked as pk
+    target, res = pk.truth_target()
+    truth, rigid = res.model, res.model.rigid()
+    init = pk.truth_initial()
+    sim = dict(dt=1e-3, stop_at_takeoff=True, **init)
+    pl.simulate(rigid, 0.3, **sim)
+    t_truth, rt = best(lambda: pl.simulate(truth, 0.3, **sim))
+    t_rigid, _ = best(lambda: pl.simulate(rigid, 0.3, **sim))
+    print(f"\n5. designed experiment: one stance to take-off ({rt.t[-1] * 1e3:.0f} ms, 1 ms output)")
+    print(f"   truth ({len(truth.coordinate_names)} coordinates) : {t_truth * 1e3:6.2f} ms "
+          f"({rt.nfev} rhs evaluations; target <= 50 ms)")
+    print(f"   rigid ({len(rigid.coordinate_names)} coordinates)  : {t_rigid * 1e3:6.2f} ms")
+    for label, settings in (("reduced", dict(popsize=pk.REDUCED_SETTINGS["popsize"],
+                                             maxiter=pk.REDUCED_SETTINGS["maxiter"])),
+                            ("full", dict(popsize=pk.FIT_SETTINGS["popsize"],
+                                          maxiter=pk.FIT_SETTINGS["maxiter"]))):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", fit.FitBoundWarning)
+            f = pk.fit_condition(target, rigid, pk.rigid_free(init), "unrestricted", init, seed=0,
+                                 **settings)
+        print(f"   {label} rigid fit (unrestricted): {f.elapsed:6.1f} s, {f.nfev} simulations, "
+              f"objective {f.objective:.2f} %  (target <= 120 s)")
     return 0
 
 

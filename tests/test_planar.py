@@ -461,13 +461,17 @@ def test_every_contact_force_equals_its_law(driven):
     assert heel.compression.max() > 5e-3 and toe.compression.max() > 5e-3    # both land
     assert np.abs(heel.fx).max() > 100.0 and np.abs(toe.fx).max() > 100.0    # and push sideways
     assert np.abs(toe.vx[toe.compression > 0]).max() > 10 * vals["v_ref"]    # the toe slides
-    fz_h = ct.AllenContact({"k1": "k1h", "k2": "k2h", "k3": "k3h"}).force(
-        heel.compression, heel.compression_rate, **vals)
-    fz_t = ct.AndersonPandyContact({"c": "c_ap"}).force(toe.compression, toe.compression_rate, **vals)
+    def own(law):           # the law's own parameter values
+        return {k: vals[k] for k in law.parameters}
+
+    heel_v = ct.AllenContact({"k1": "k1h", "k2": "k2h", "k3": "k3h"})
+    toe_v = ct.AndersonPandyContact({"c": "c_ap"})
+    heel_h = ct.AllenHorizontalContact({"k4": "k4h", "k5": "k5h", "k6": "k6h"})
+    fz_h = heel_v.force(heel.compression, heel.compression_rate, **own(heel_v))
+    fz_t = toe_v.force(toe.compression, toe.compression_rate, **own(toe_v))
     assert np.allclose(heel.fz, fz_h, rtol=1e-12, atol=1e-9)
     assert np.allclose(toe.fz, fz_t, rtol=1e-12, atol=1e-9)
-    fx_h = ct.AllenHorizontalContact({"k4": "k4h", "k5": "k5h", "k6": "k6h"}).force(
-        heel.s, heel.vx, heel.fz, **vals)
+    fx_h = heel_h.force(heel.s, heel.vx, heel.fz, **own(heel_h))
     fx_t = ct.smooth_coulomb(toe.vx, vals["mu"], vals["v_ref"], toe.fz)
     assert np.allclose(heel.fx, fx_h, rtol=1e-12, atol=1e-9)
     assert np.allclose(toe.fx, fx_t, rtol=1e-12, atol=1e-9)
@@ -611,3 +615,134 @@ def test_segment_from_de_leva_parameters():
     assert thigh.mass == pytest.approx(0.1416 * 72.6)
     assert thigh.com == pytest.approx((0.0, -0.4095 * 0.45))
     assert thigh.point("knee") == pytest.approx((0.0, -0.45))
+
+
+# ================================================================== sweeps
+def _sweep_vs_simulate(model, runs, t_end, **kw):
+    """planar.sweep of the runs against planar.simulate of each run; returns the sweep."""
+    params = {k: np.array([r["params"][k] for r in runs]) for k in runs[0]["params"]}
+    vx = np.array([r["com_velocity"][0] for r in runs])
+    vz = np.array([r["com_velocity"][1] for r in runs])
+    sw = pl.sweep(model, params, t_end, com_velocity=(vx, vz), touchdown=True,
+                  outputs=("grf_z", "grf_x", "com.z"), **kw)
+    for i, r in enumerate(runs):
+        ref = pl.simulate(model.with_params(**r["params"]), t_end, com_velocity=r["com_velocity"],
+                          touchdown=True, **kw)
+        k = int(sw.n_valid[i])
+        grid = np.abs(ref.t - np.round(ref.t / kw.get("dt", 1e-4)) * kw.get("dt", 1e-4)) < 1e-12
+        assert k == int(grid.sum())                         # every grid row, no more
+        for name, ref_curve in (("grf_z", ref.grf_z), ("grf_x", ref.grf_x), ("com.z", ref.com[:, 1])):
+            np.testing.assert_allclose(sw.outputs[name][i, :k], ref_curve[:k], rtol=0, atol=1e-9)
+            assert np.all(np.isnan(sw.outputs[name][i, k:]))
+        for c, h in ref.contacts.items():
+            assert sw.max_compression(c)[i] == pytest.approx(h.compression[:k].max(), abs=1e-12)
+            assert sw.max_horizontal(c)[i] == pytest.approx(np.abs(h.s[:k]).max(), abs=1e-12)
+        assert sw.status[i] == ref.status and sw.nfev[i] == ref.nfev
+        if ref.status == 1:
+            assert sw.takeoff[i] == pytest.approx(ref.takeoff, abs=1e-12)
+        np.testing.assert_allclose(sw.states[i], ref.model.initial_state(
+            com_velocity=r["com_velocity"], touchdown=True), rtol=0, atol=1e-12)
+    return sw
+
+
+def test_sweep_runs_equal_simulate_of_their_parameters(driven):
+    runs = [{"params": {"k1h": 6.0e4, "k2h": 2.0e6, "mu": 0.8}, "com_velocity": (0.5, -1.0)},
+            {"params": {"k1h": 3.0e4, "k2h": 5.0e6, "mu": 0.5}, "com_velocity": (0.8, -0.7)},
+            {"params": {"k1h": 1.2e5, "k2h": 1.0e6, "mu": 1.0}, "com_velocity": (0.2, -1.3)}]
+    sw = _sweep_vs_simulate(driven, runs, 0.25, stop_at_takeoff=True, dt=1e-4)
+    assert np.all(sw.status == 1) and len(sw) == 3 and sw.ok.all() and sw.failed.size == 0
+    assert len(set(np.round(sw.takeoff, 6))) == 3                 # three different runs
+    dh, dv = sw.foot_displacements()
+    assert np.all(dv > 5e-3) and np.all(dh > 0)
+    assert sw.messages == ["stopped at take-off"] * 3
+    # the same without stopping at take-off, on another grid
+    _sweep_vs_simulate(driven, runs[:2], 0.2, stop_at_takeoff=False, dt=2e-4)
+
+
+def test_sweep_of_a_wobbling_model_and_its_excursions():
+    m = wobbly()
+    k7 = np.array([3.0e7, 1.0e8])
+    sw = pl.sweep(m, {"k7": k7, "kl": [3.0e4, 1.0e4]}, 0.2, q0={"uw_dx": [0.01, 0.02], "elbow": 0.3},
+                  outputs=("wob.uw.x", "joint.elbow.angle"), dt=1e-3)
+    for i in range(2):
+        ref = pl.simulate(m.with_params(k7=k7[i], kl=[3.0e4, 1.0e4][i]), 0.2, dt=1e-3,
+                          q0={"uw_dx": [0.01, 0.02][i], "elbow": 0.3})
+        np.testing.assert_allclose(sw.outputs["wob.uw.x"][i], ref.wobbling["uw"].com[:, 0], atol=1e-9, rtol=0)
+        np.testing.assert_allclose(sw.outputs["joint.elbow.angle"][i], ref.joints["elbow"].angle,
+                                   atol=1e-9, rtol=0)
+        for w in ("uw", "lw"):
+            exc = ref.wobbling[w].excursion
+            np.testing.assert_allclose(exc, np.hypot(*ref.wobbling[w].displacement.T), atol=1e-15)
+            assert sw.max_excursion(w)[i] == pytest.approx(exc.max(), abs=1e-12)
+    assert sw.max_excursion("uw")[1] > sw.max_excursion("uw")[0]    # it started twice as far
+
+
+def test_sweep_reports_failed_runs_and_keeps_the_others(driven):
+    # run 1: a heel 1e4 times stiffer spikes within one output interval (status -5)
+    params = {"k1h": [6.0e4, 6.0e8, 3.0e4], "k2h": [2.0e6, 2.0e10, 5.0e6]}
+    kw = dict(com_velocity=(0.5, -1.0), touchdown=True, stop_at_takeoff=True, dt=1e-3)
+    with pytest.raises(pl.PlanarSimulationError, match=r"1 of 3 runs failed.*\(runs \[1\]\)") as err:
+        pl.sweep(driven, params, 0.25, **kw)
+    sw = err.value.result
+    assert list(sw.status[[0, 2]]) == [1, 1] and sw.status[1] == -5 and list(sw.failed) == [1]
+    assert "does not resolve the GRF peak" in sw.messages[1]
+    assert np.isnan(sw.max_compression("heel")[1]) and np.isfinite(sw.max_compression("heel")[[0, 2]]).all()
+    with pytest.raises(pl.PlanarSimulationError) as one:            # simulate says the same
+        pl.simulate(driven.with_params(k1h=6.0e8, k2h=2.0e10), 0.25, **kw)
+    assert one.value.status == -5
+    for i in (0, 2):                                                # the good runs are intact
+        ref = pl.simulate(driven.with_params(k1h=params["k1h"][i], k2h=params["k2h"][i]), 0.25, **kw)
+        k = int(sw.n_valid[i])
+        np.testing.assert_allclose(sw.grf_z[i, :k], ref.grf_z[:k], atol=1e-9, rtol=0)
+    with pytest.warns(RuntimeWarning, match="1 of 3 runs failed"):
+        pl.sweep(driven, params, 0.25, errors="warn", **kw)
+    quiet = pl.sweep(driven, params, 0.25, errors="ignore", **kw)
+    assert list(quiet.status) == list(sw.status)
+
+
+def test_sweep_refuses_bad_input_by_name(driven):
+    with pytest.raises(ValueError, match=r"unknown parameter 'k1hh' \(did you mean 'k1h'\?\)"):
+        pl.sweep(driven, {"k1hh": [1.0]}, 0.1)
+    with pytest.raises(ValueError, match=r"run 1: .*'k1h'"):
+        pl.sweep(driven, {"k1h": [6.0e4, -1.0]}, 0.1, touchdown=True)
+    with pytest.raises(ValueError, match="differ in length"):
+        pl.sweep(driven, {"k1h": [6.0e4, 5.0e4]}, 0.1, com_velocity=([0.1, 0.2, 0.3], -1.0))
+    with pytest.raises(ValueError, match=r"unknown output 'grfz' \(did you mean 'grf_z'\?\)"):
+        pl.sweep(driven, {"k1h": [6.0e4]}, 0.1, outputs=("grfz",))
+    with pytest.raises(ValueError, match=r"unknown coordinate 'kne'"):
+        pl.sweep(driven, None, 0.1, q0={"kne": 0.1})
+    with pytest.raises(ValueError, match="must be finite"):
+        pl.sweep(driven, {"k1h": [np.nan]}, 0.1)
+    with pytest.raises(ValueError, match="memory_limit"):
+        pl.sweep(driven, {"k1h": np.full(10, 6.0e4)}, 0.2, memory_limit=1000)
+    with pytest.raises(ValueError, match="covers"):
+        pl.sweep(driven, {"k1h": [6.0e4]}, 1.0)
+
+
+def test_rigid_model_keeps_mass_centre_and_inertia():
+    m = wobbly()
+    r = m.rigid()
+    assert r.name == "wobbly-rigid" and r.wobbling == () and r.total_mass() == pytest.approx(m.total_mass())
+    assert not {"k7", "k8", "kl", "cl", "kp", "cp", "eps_wobble"} & set(r.params)
+    assert {"k_el", "c_el", "th0_el"} <= set(r.params)
+    up, low = r.segment("upper"), r.segment("lower")
+    # upper: 2 kg at (0, -0.3) with 3 kg at (0, -0.3); lower: 1.5 kg at (0, -0.25), 2 kg at (0.01, -0.25)
+    assert up.mass == 5.0 and up.com == pytest.approx((0.0, -0.3)) and up.inertia == pytest.approx(0.14)
+    cx = 2.0 * 0.01 / 3.5
+    assert low.com == pytest.approx((cx, -0.25))
+    assert low.inertia == pytest.approx(0.05 + 0.03 + 1.5 * cx ** 2 + 2.0 * (0.01 - cx) ** 2)
+    # at rest the two bodies have the same mass centre
+    a = pl.simulate(m, 0.01, dt=0.01, q0={"elbow": 0.4})
+    b = pl.simulate(r, 0.01, dt=0.01, q0={"elbow": 0.4})
+    np.testing.assert_allclose(a.com[0], b.com[0], atol=1e-15)
+
+
+def test_allen_coupling_coefficients_by_hand():
+    # m = 2 kg, f = 10 Hz: k = 2 (20 pi)^2 = 7895.68 N/m at 10 mm -> k7 = k / (2 * 1e-4)
+    k7, k8 = pl.AllenCoupling.coefficients(2.0, 10.0, 0.3, 0.01)
+    assert k7 == pytest.approx(7895.6835 / 2e-4, rel=1e-7)
+    assert k8 == pytest.approx(0.3 * np.sqrt(7895.6835 * 2.0), rel=1e-7)    # 37.70 N s/m
+    with pytest.raises(ValueError, match="damping_ratio"):
+        pl.AllenCoupling.coefficients(2.0, 10.0, -0.1, 0.01)
+    with pytest.raises(ValueError, match="amplitude"):
+        pl.AllenCoupling.coefficients(2.0, 10.0, 0.1, 0.0)

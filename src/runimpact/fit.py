@@ -52,7 +52,9 @@ message).
 Parameters at a bound
 ---------------------
 A free parameter whose fitted value ends within 0.1 % of its bound range
-from a bound is *at the bound*: the bound, not the data, may be what
+from a bound -- and, for a nonzero bound, also within 10 % of the bound's
+own value, so that a wide range (5e3 to 8e9 N/m) does not flag a value
+three times its lower bound -- is *at the bound*: the bound, not the data, may be what
 decides its value.  :func:`fit_grf` then issues a :class:`FitBoundWarning`
 naming each such parameter, its value and the bound; the result lists them
 in :attr:`FitResult.at_bound` (and which bound in
@@ -92,9 +94,11 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 from scipy import optimize, signal
 
+from . import metrics as _metrics
 from .constants import G
 from .integrate import STATUS_MESSAGES
-from .simulate import SimulationError, simulate, sweep
+from .models import MSDModel
+from .simulate import SimulationError, _resolve_model, simulate, sweep
 
 __all__ = [
     "METHODS",
@@ -121,8 +125,13 @@ METHODS = ("differential_evolution", "least_squares")
 MAX_FAILURES_KEPT = 1000
 
 #: A fitted parameter is at a bound when it lies within this fraction of its
-#: bound range from the bound.
+#: bound range from the bound (and, for a nonzero bound, within
+#: :data:`BOUND_RELATIVE_TOLERANCE` of the bound's value; see :func:`bounds_reached`).
 BOUND_TOLERANCE = 1e-3
+#: ... and within this fraction of the (nonzero) bound's own value.  It only
+#: matters for wide ranges (high / low above about 100): for narrower ones
+#: the fraction of the range is the stricter test.
+BOUND_RELATIVE_TOLERANCE = 0.1
 
 
 class FitBoundWarning(UserWarning):
@@ -173,6 +182,8 @@ def _curves(t, f):
             raise ValueError(f"f contains NaN or infinite values{name}: drop or fill them before fitting")
         if tk[0] < 0 or np.any(np.diff(tk) <= 0):
             raise ValueError(f"t must start at or after touchdown (t >= 0 s) and increase strictly{name}")
+        # a GRF stance in seconds: positive force, not sign-flipped, t not in milliseconds
+        _metrics._grf(tk, fk, "f" + name)
         out.append((tk, fk))
     return out, single
 
@@ -261,6 +272,12 @@ def onset(t, g, threshold: float):
         Crossing time [s]; ``t[0]`` if a row starts above the level, NaN if
         it never exceeds it.
     """
+    try:
+        threshold = float(threshold)
+    except (TypeError, ValueError):
+        raise ValueError(f"threshold must be a force level [N], got {threshold!r}") from None
+    if not math.isfinite(threshold):
+        raise ValueError(f"threshold must be a finite force level [N], got {threshold!r}")
     g2 = np.atleast_2d(g)
     above = g2 > threshold
     has = above.any(axis=1)
@@ -514,6 +531,14 @@ class GRFObjective:
         if not (np.isfinite(self.body_weight) and self.body_weight > 0):
             raise ValueError(f"body_weight must be a positive number of newtons, got {body_weight!r}")
         self.measured_rms = float(np.sqrt(np.sum(self._w_norm * self._f_all**2)))
+        if failure_cost is not None:
+            try:
+                fc = float(failure_cost)
+            except (TypeError, ValueError):
+                fc = math.nan
+            if isinstance(failure_cost, bool) or not (math.isfinite(fc) and fc > 0):
+                raise ValueError(f"failure_cost must be a positive finite cost [N] or None, got "
+                                 f"{failure_cost!r}")
         self.failure_cost = float(100.0 * max(self.measured_rms, 1.0) if failure_cost is None
                                   else failure_cost)
         self.nfev = 0
@@ -558,7 +583,11 @@ class GRFObjective:
         values = {n: X[i] for i, n in enumerate(self.names)}
         if self.transform is None:
             return values
-        out = dict(self.transform(dict(values)))
+        out = self.transform(dict(values))
+        if not isinstance(out, Mapping):
+            raise TypeError(f"transform must return a mapping {{model parameter name: value}}, got "
+                            f"{type(out).__name__} {out!r:.60}")
+        out = dict(out)
         unknown = sorted(set(out) - set(self.model.params))
         if unknown:
             raise ValueError(f"transform returned unknown parameter(s) {unknown} of model "
@@ -863,7 +892,7 @@ def _bound_report(params, free, at_bound, sides) -> str:
 
 
 def bounds_reached(params: Mapping[str, float], free: Mapping[str, tuple],
-                   tol: float = BOUND_TOLERANCE) -> dict:
+                   tol: float = BOUND_TOLERANCE, rel_tol: float = BOUND_RELATIVE_TOLERANCE) -> dict:
     """Free parameters within ``tol`` of their bound range from a bound.
 
     Parameters
@@ -874,18 +903,51 @@ def bounds_reached(params: Mapping[str, float], free: Mapping[str, tuple],
         Parameter name -> ``(low, high)`` [SI units].
     tol : float, optional
         Fraction of the bound range (default :data:`BOUND_TOLERANCE`).
+    rel_tol : float, optional
+        For a nonzero bound the distance must also be below ``rel_tol``
+        times the bound's magnitude (default
+        :data:`BOUND_RELATIVE_TOLERANCE`, 10 %): for a wide range (5e3 to
+        8e9) a fraction of the range alone would flag values many times the
+        lower bound.  For ranges up to about ``high / low = 100`` the
+        fraction of the range is the stricter test, so it alone decides.
 
     Returns
     -------
     dict
         Name -> ``"lower"`` or ``"upper"``, in the order of ``free``.
+
+    Raises
+    ------
+    ValueError
+        For inverted or non-finite bounds, a free parameter without a value,
+        or a non-finite value or ``tol``.
     """
+    for label, x in (("tol", tol), ("rel_tol", rel_tol)):
+        try:
+            xv = float(x)
+        except (TypeError, ValueError):
+            xv = math.nan
+        if not (math.isfinite(xv) and xv >= 0):
+            raise ValueError(f"{label} must be a finite fraction >= 0, got {x!r}")
+    tol, rel_tol = float(tol), float(rel_tol)
+    if not free:
+        return {}
+    names, lows, highs = _bounds(free)
     out = {}
-    for k, (lo, hi) in free.items():
+    for k, name, lo, hi in zip(free, names, lows.tolist(), highs.tolist()):
+        if k not in params:
+            raise ValueError(f"params has no value for free parameter {k!r}")
         v = float(params[k])
-        if v - lo < tol * (hi - lo):
+        if not math.isfinite(v):
+            raise ValueError(f"the value of free parameter {k!r} must be finite, got {v!r}")
+        span = tol * (hi - lo)
+
+        def near(dist, bound):
+            return dist < span and (bound == 0 or dist < rel_tol * abs(bound))
+
+        if near(v - lo, lo):
             out[k] = "lower"
-        elif hi - v < tol * (hi - lo):
+        elif near(hi - v, hi):
             out[k] = "upper"
     return out
 
@@ -1006,11 +1068,17 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
     Warns
     -----
     FitBoundWarning
-        If a fitted parameter ends at a bound (within 0.1 % of its range);
+        If a fitted parameter ends at a bound (within 0.1 % of its range,
+        and within 10 % of a nonzero bound's value; :func:`bounds_reached`);
         the message names the parameter(s), value(s) and bound(s).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    model = _resolve_model(model)
+    if not isinstance(model, MSDModel):
+        raise TypeError(f"fit_grf needs an MSDModel (a vertical mass-spring-damper model such as "
+                        f"runimpact.model('liu-nigg')), got {type(model).__name__} "
+                        f"{getattr(model, 'name', '')!r}; fit a planar model with fit_planar")
     start = time.perf_counter()
     obj = GRFObjective(model, t, f, free, transform=transform, weights=weights, t_end=t_end,
                        align=align, lowpass=lowpass, dt=dt, rtol=rtol, atol=atol, h_max=h_max, max_steps=max_steps,
@@ -1060,6 +1128,13 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
     finally:
         obj.close()
     x = lo + span * u
+    costs = [h["best_cost"] for h in obj.history if math.isfinite(h["best_cost"])]
+    if len(costs) >= 2 and max(costs) - min(costs) <= 1e-12 * max(abs(max(costs)), 1.0):
+        ok = False
+        messages.append(f"FAILED: the cost is flat ({costs[0]:.6g} N at every one of the {obj.nfev} "
+                        f"parameter sets tried): the model's GRF at the measured samples does not "
+                        f"depend on the free parameters, so the result is arbitrary (is t in "
+                        f"seconds from touchdown? do the free parameters act on the force?)")
     obj.stage = "final"
     err = obj.errors(x)
     if err["failed"]:
@@ -1113,10 +1188,36 @@ def curve_rmse(t, f, t_ref, f_ref) -> float:
     -------
     float
         RMS difference [N].
+
+    Raises
+    ------
+    ValueError
+        For arrays that are not 1-D numbers of equal length (``t`` with
+        ``f``, ``t_ref`` with ``f_ref``), NaN or infinite values, or a ``t``
+        or ``t_ref`` that does not increase strictly.
     """
-    t = np.asarray(t, dtype=float)
-    f = np.asarray(f, dtype=float)
-    g = np.interp(t, np.asarray(t_ref, float), np.asarray(f_ref, float), right=0.0)
+    def curve(tn, fn, tv, fv):
+        out = []
+        for name, v in ((tn, tv), (fn, fv)):
+            try:
+                a = np.asarray(v, dtype=float)
+            except (TypeError, ValueError):
+                raise ValueError(f"{name} must be a 1-D array of numbers, got {v!r:.60}") from None
+            if a.ndim != 1 or a.size < 2:
+                raise ValueError(f"{name} must be a 1-D array of at least 2 samples, got shape {a.shape}")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{name} contains {int(np.count_nonzero(~np.isfinite(a)))} NaN or "
+                                 f"infinite value(s)")
+            out.append(a)
+        if out[0].size != out[1].size:
+            raise ValueError(f"{fn} must have the same length as {tn} ({out[1].size} != {out[0].size})")
+        if not np.all(np.diff(out[0]) > 0):
+            raise ValueError(f"{tn} must be strictly increasing")
+        return out
+
+    t, f = curve("t", "f", t, f)
+    t_ref, f_ref = curve("t_ref", "f_ref", t_ref, f_ref)
+    g = np.interp(t, t_ref, f_ref, right=0.0)
     return float(np.sqrt(np.mean((g - f) ** 2)))
 
 
@@ -1256,3 +1357,593 @@ def cross_validate(model, curves: Sequence, free: Mapping[str, tuple], *, train,
     return CrossValidation(fit=fit, train=tr, test=te, train_rmse=train_rmse, test_rmse=test_rmse,
                            train_rmse_bw=train_rmse / bw, test_rmse_bw=test_rmse / bw,
                            baseline_rmse_bw=base, body_weight=bw)
+
+
+# ---------------------------------------------------------------------------
+# planar models: Allen, King & Yeadon's matching (runimpact.matching)
+# ---------------------------------------------------------------------------
+#
+# Why differential evolution, not Allen et al.'s genetic algorithm: they used
+# Carroll's (1996) FORTRAN micro-GA (binary coding, tiny populations with
+# restarts), which is not maintained in Python.  scipy's
+# differential_evolution is the well-kept, documented, seeded global
+# optimiser of the stack, works on real numbers (no coding of 27 ranges
+# into bits) and evaluates a whole generation at once, which is what lets a
+# generation be one compiled planar sweep.  Both are population searches
+# of a bounded box with no gradients; neither guarantees the global
+# minimum, so the studies run several seeds.
+
+#: Initial-condition names a planar fit can free, besides model parameters.
+PLANAR_INITIAL = ("com_velocity.x", "com_velocity.z")
+
+
+def _planar_free(model, free):
+    """Parsed free set: names, kind, scale and bounds (checked)."""
+    if not isinstance(free, Mapping) or not free:
+        raise ValueError("free must be a non-empty mapping {name: (low, high) or (low, high, 'log')}")
+    known = {p.name for p in model.parameters}
+    coords = model.coordinate_names
+    names, kinds, logs, lows, highs = [], [], [], [], []
+    for name, b in free.items():
+        name = str(name)
+        if name in known:
+            kind = "param"
+        elif name in PLANAR_INITIAL:
+            kind = "initial"
+        elif name.startswith(("q0.", "u0.")) and name[3:] in coords:
+            kind = "initial"
+        else:
+            import difflib
+            options = sorted(known) + list(PLANAR_INITIAL) + [f"q0.{c}" for c in coords] + \
+                [f"u0.{c}" for c in coords]
+            close = difflib.get_close_matches(name, options, n=1)
+            raise ValueError(f"free: unknown name {name!r}{f' (did you mean {close[0]!r}?)' if close else ''}; "
+                             f"a free name is a parameter of model {model.name!r}, 'com_velocity.x', "
+                             f"'com_velocity.z', or 'q0.<coordinate>' / 'u0.<coordinate>' with the "
+                             f"coordinates {coords}")
+        b = tuple(b) if isinstance(b, (tuple, list)) else (b,)
+        scale = "linear"
+        if len(b) == 3:
+            scale = b[2]
+            b = b[:2]
+        if scale not in ("linear", "log") or len(b) != 2:
+            raise ValueError(f"bounds of {name!r} must be (low, high) or (low, high, 'log'), got "
+                             f"{free[name]!r}")
+        try:
+            lo, hi = (float(v) for v in b)
+        except (TypeError, ValueError):
+            raise ValueError(f"bounds of {name!r} must be numbers, got {free[name]!r}") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise ValueError(f"bounds of {name!r} must be finite with low < high, got ({lo}, {hi})")
+        if scale == "log" and lo <= 0:
+            raise ValueError(f"bounds of {name!r}: a log-scaled range needs low > 0, got {lo}")
+        names.append(name)
+        kinds.append(kind)
+        logs.append(scale == "log")
+        lows.append(lo)
+        highs.append(hi)
+    return names, kinds, np.array(logs), np.array(lows), np.array(highs)
+
+
+class PlanarObjective:
+    """Allen et al.'s objective of a planar model against a target contact, vectorised over runs.
+
+    For each parameter vector the model is simulated from touchdown to
+    take-off (``stop_at_takeoff``: the total vertical GRF falls to zero,
+    Allen et al.'s "all points on the foot broke contact") or ``t_end``,
+    on the target's grid, in one :func:`runimpact.planar.sweep` per call,
+    and scored by :func:`runimpact.matching.match` plus the foot penalty
+    (:func:`runimpact.matching.foot_penalty`, limit ``limit``) and the
+    wobbling penalty (:func:`runimpact.matching.wobbling_penalty`).
+
+    Parameters
+    ----------
+    model : runimpact.planar.PlanarModel
+        The model with its fixed parameters and drives set.
+    target : runimpact.matching.StanceTarget
+        The contact to match (its grid is the simulations' output grid).
+    free : mapping
+        Name -> ``(low, high)`` or ``(low, high, "log")`` [SI]: model
+        parameters, ``"com_velocity.x"``, ``"com_velocity.z"`` [m/s] and
+        ``"q0.<coordinate>"``, ``"u0.<coordinate>"`` [m, rad, m/s, rad/s].
+        A ``"log"`` range is searched in the logarithm of the value (for
+        coefficients spanning decades).
+    limit : float, str or None
+        Foot-compression limit l [m] (or ``"20 mm"``, ``"40 mm"``,
+        ``"unrestricted"``; None: unrestricted).
+    wobbling_limits : mapping, optional
+        Wobbling mass name -> excursion limit [m]; default Allen et al.'s
+        by the name of the mass's segment (:data:`runimpact.matching.WOBBLING_LIMITS`:
+        ``"shank"``, ``"thigh"``, ``"trunk"``); a mass on another segment
+        needs its limit here.
+    foot_contacts : sequence of str, optional
+        Contact points of the foot penalty (default all).
+    q0, u0, com_velocity, touchdown
+        Fixed initial conditions (:func:`runimpact.planar.simulate`); free
+        initial conditions override them.
+    t_end : float, optional
+        Longest simulated time [s]; default 1.5 x the target's contact time,
+        or the end of the drive splines if that is earlier.
+    rtol, atol, h_max, max_steps
+        Integrator settings.
+    failure_cost : float
+        Objective [%] of a run that fails (far above any match: 1000 %).
+
+    Attributes
+    ----------
+    names, lower, upper, log : free names, bounds [SI] and log flags
+    nfev, n_failed, failures, history
+        As :class:`GRFObjective` (costs in %).
+    """
+
+    def __init__(self, model, target, free, *, limit=None, wobbling_limits=None, foot_contacts=None,
+                 q0=None, u0=None, com_velocity=None, touchdown: bool = True, t_end=None,
+                 rtol: float = 1e-8, atol: float = 1e-10, h_max: float = 1e-3,
+                 max_steps: int = 500_000, failure_cost: float = 1000.0):
+        from . import matching as _mt
+        from .matching import StanceTarget
+
+        if not isinstance(target, StanceTarget):
+            raise ValueError(f"target must be a runimpact.matching.StanceTarget, got {type(target).__name__}")
+        self.model = model
+        self.target = target
+        self.names, self.kinds, self.log, self.lower, self.upper = _planar_free(model, free)
+        self.limit = limit
+        self._limit = _mt._limit(limit)
+        contacts = [c.name for c in model.contacts]
+        if not contacts:
+            raise ValueError(f"model {model.name!r} has no contact points")
+        self.foot_contacts = contacts if foot_contacts is None else list(foot_contacts)
+        unknown = sorted(set(self.foot_contacts) - set(contacts))
+        if unknown:
+            raise ValueError(f"foot_contacts {unknown} are not contact points of {model.name!r}: {contacts}")
+        wl = {}
+        for w in model.wobbling:
+            if wobbling_limits is not None and w.name in wobbling_limits:
+                wl[w.name] = float(wobbling_limits[w.name])
+            elif w.segment in _mt.WOBBLING_LIMITS:
+                wl[w.name] = _mt.WOBBLING_LIMITS[w.segment]
+            else:
+                raise ValueError(f"no excursion limit for wobbling mass {w.name!r} (segment "
+                                 f"{w.segment!r}): give wobbling_limits={{{w.name!r}: ...}} [m]")
+        self.wobbling_limits = wl
+        self.q0 = dict(q0 or {})
+        self.u0 = dict(u0 or {})
+        self.com_velocity = None if com_velocity is None else tuple(float(v) for v in com_velocity)
+        if any(n.startswith("com_velocity.") for n in self.names) and self.com_velocity is None:
+            raise ValueError("a free 'com_velocity.x' or 'com_velocity.z' needs com_velocity=(vx, vz) "
+                             "for the other component")
+        self.touchdown = bool(touchdown)
+        if t_end is None:
+            ends = [sp.t_max for _, sp in model.splines]
+            t_end = min([1.5 * target.contact_time, *ends])
+        self.t_end = float(t_end)
+        if self.t_end < target.contact_time:
+            raise ValueError(f"t_end = {self.t_end} s is shorter than the target's contact time "
+                             f"{target.contact_time} s")
+        self.settings = dict(dt=target.dt, rtol=float(rtol), atol=float(atol), h_max=float(h_max),
+                             max_steps=int(max_steps))
+        self.failure_cost = float(failure_cost)
+        self.nfev = 0
+        self.n_failed = 0
+        self.failures: list[dict] = []
+        self.history: list[dict] = []
+        self._best = math.inf
+        self.stage = "evaluate"
+        # The bounds must give valid models (the message names the parameter).
+        for label, x in (("low", self.lower), ("high", self.upper)):
+            try:
+                self.sweep(x[:, None])
+            except ValueError as err:
+                raise ValueError(f"{label} bounds {dict(zip(self.names, x.tolist()))}: {err}") from None
+
+    # -- parameters ----------------------------------------------------------
+    def to_x(self, U) -> np.ndarray:
+        """Search coordinates ``U`` in [0, 1] (n_free, S) -> values [SI] (n_free, S)."""
+        U = np.asarray(U, dtype=float)
+        lo, hi = self.lower[:, None], self.upper[:, None]
+        lin = lo + (hi - lo) * U
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lg = np.exp(np.log(np.where(self.log[:, None], lo, 1.0))
+                        + U * np.log(np.where(self.log[:, None], hi / lo, 1.0)))
+        return np.where(self.log[:, None], lg, lin)
+
+    def to_u(self, X) -> np.ndarray:
+        """Values [SI] (n_free, S) -> search coordinates in [0, 1]."""
+        X = np.asarray(X, dtype=float)
+        lo, hi = self.lower[:, None], self.upper[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lg = np.log(np.where(self.log[:, None], X / lo, 1.0)) / np.log(
+                np.where(self.log[:, None], hi / lo, 2.0))
+        return np.where(self.log[:, None], lg, (X - lo) / (hi - lo))
+
+    def _inputs(self, X):
+        X = np.asarray(X, dtype=float)
+        if X.ndim == 1:
+            X = X[:, None]
+        if X.shape[0] != len(self.names):
+            raise ValueError(f"parameter vectors must have {len(self.names)} rows ({self.names}), "
+                             f"got shape {X.shape}")
+        params, q0, u0 = {}, dict(self.q0), dict(self.u0)
+        vel = None if self.com_velocity is None else list(self.com_velocity)
+        for i, (n, k) in enumerate(zip(self.names, self.kinds)):
+            if k == "param":
+                params[n] = X[i]
+            elif n == "com_velocity.x":
+                vel[0] = X[i]
+            elif n == "com_velocity.z":
+                vel[1] = X[i]
+            elif n.startswith("q0."):
+                q0[n[3:]] = X[i]
+            else:
+                u0[n[3:]] = X[i]
+        return X, params, q0, u0, vel
+
+    def sweep(self, X, outputs=("grf_x", "grf_z")):
+        """:func:`runimpact.planar.sweep` of the parameter vectors ``X`` [SI] (n_free, S)."""
+        from . import planar
+
+        X, params, q0, u0, vel = self._inputs(X)
+        return planar.sweep(self.model, params, self.t_end, q0=q0, u0=u0, com_velocity=vel,
+                            touchdown=self.touchdown, outputs=outputs, stop_at_takeoff=True,
+                            errors="ignore", **self.settings)
+
+    # -- the objective ---------------------------------------------------------
+    def evaluate(self, X, outputs=("grf_x", "grf_z")) -> dict:
+        """Every part of the objective of the parameter vectors ``X`` [SI] (n_free, S).
+
+        Returns
+        -------
+        dict
+            ``"objective"``, ``"score"``, ``"fx"``, ``"fz"``, ``"tx"``,
+            ``"tz"``, ``"mx"``, ``"mz"``, ``"foot_penalty"``,
+            ``"wobbling_penalty"`` [%]; ``"d_horizontal"``,
+            ``"d_vertical"`` [m] (largest foot displacements),
+            ``"excursions"`` (name -> [m]), ``"contact_time"`` [s],
+            ``"status"`` and the ``"sweep"``; arrays (S,), NaN (objective:
+            ``failure_cost``) for failed runs.
+        """
+        from . import matching as _mt
+
+        X = np.asarray(X, dtype=float)
+        if X.ndim == 1:
+            X = X[:, None]
+        sw = self.sweep(X, outputs=tuple(dict.fromkeys(("grf_x", "grf_z", *outputs))))
+        S = X.shape[1]
+        self.nfev += S
+        ok = sw.status >= 0
+        n_sim = np.where(ok, sw.n_valid, 0)
+        m = _mt.match(sw.grf_x, sw.grf_z, self.target, n_sim)
+        dh, dv = sw.foot_displacements(self.foot_contacts)
+        foot = _mt.foot_penalty(dh, dv, self.limit)
+        exc = {w: sw.max_excursion(w) for w in self.wobbling_limits}
+        wob = _mt.wobbling_penalty(exc, self.wobbling_limits) if exc else np.zeros(S)
+        J = _mt.objective(m.score, foot, wob)
+        J = np.where(ok & np.isfinite(J), J, self.failure_cost)
+        out = {"objective": J, "score": np.where(ok, m.score, np.nan)}
+        for k in ("fx", "fz", "tx", "tz", "mx", "mz"):
+            out[k] = np.where(ok, getattr(m, k), np.nan)
+        out.update(foot_penalty=np.where(ok, foot, np.nan), wobbling_penalty=np.where(ok, wob, np.nan),
+                   d_horizontal=dh, d_vertical=dv, excursions=exc,
+                   contact_time=np.where(ok, (sw.n_valid - 1) * self.target.dt, np.nan),
+                   status=sw.status, sweep=sw)
+        bad = np.flatnonzero(~ok)
+        if bad.size:
+            self.n_failed += int(bad.size)
+            for r in bad:
+                if len(self.failures) < MAX_FAILURES_KEPT:
+                    st = int(sw.status[r])
+                    self.failures.append({"params": {n: float(X[i, r]) for i, n in enumerate(self.names)},
+                                          "status": st, "message": STATUS_MESSAGES.get(st, "failed"),
+                                          "stage": self.stage})
+        best = float(np.min(J)) if J.size else math.inf
+        self._best = min(self._best, best)
+        self.history.append({"stage": self.stage, "size": int(S), "nfev": self.nfev,
+                             "best_cost": best, "best_so_far": self._best})
+        return out
+
+    def __call__(self, X) -> np.ndarray:
+        """Objective [%] of each parameter vector ``X`` [SI] (n_free, S)."""
+        return self.evaluate(X)["objective"]
+
+
+@dataclass
+class PlanarFitResult:
+    """Result of :func:`fit_planar`.
+
+    Attributes
+    ----------
+    params : dict
+        Fitted free values, name -> value [SI].
+    free : dict
+        Name -> (low, high) [SI]; ``log`` lists the log-scaled ones.
+    objective : float
+        Score + penalties at the solution [%].
+    score : float
+        Allen et al.'s score S at the solution [%].
+    components : dict
+        ``fx, fz, tx, tz, mx, mz`` [%].
+    foot_penalty, wobbling_penalty : float
+        [%].
+    limit : float or None
+        The foot-compression limit [m] (None: unrestricted).
+    d_horizontal, d_vertical : float
+        Largest horizontal / vertical displacement of a foot point [m].
+    compression : dict
+        Contact point -> largest vertical compression [m].
+    horizontal : dict
+        Contact point -> largest horizontal displacement [m].
+    excursions : dict
+        Wobbling mass -> largest excursion [m].
+    contact_time : float
+        Simulated contact time [s] (last grid sample before take-off).
+    result : runimpact.planar.PlanarResult
+        The fitted model simulated (to take-off) on the target's grid.
+    model : runimpact.planar.PlanarModel
+        The model with the fitted parameters.
+    initial : dict
+        Initial conditions of the fitted run: ``q0``, ``u0``,
+        ``com_velocity``, ``touchdown``.
+    trunk_rms : float or None
+        RMS difference of the root segment's angle from the target's
+        ``trunk_angle`` over the shorter contact [rad] (independent check).
+    com_depression_error : float or None
+        Simulated minus target COM depression [m] (independent check).
+    nfev, n_failed, failures, success, message, history, seed, elapsed
+        As :class:`FitResult` (costs in %).
+    at_bound, bound_sides
+        Free values within 0.1 % of the search range (in the search
+        coordinate: the logarithm for log-scaled ones) from a bound; a
+        :class:`FitBoundWarning` was issued.
+    """
+
+    params: dict
+    free: dict
+    log: list
+    objective: float
+    score: float
+    components: dict
+    foot_penalty: float
+    wobbling_penalty: float
+    limit: float | None
+    d_horizontal: float
+    d_vertical: float
+    compression: dict
+    horizontal: dict
+    excursions: dict
+    contact_time: float
+    result: object
+    model: object
+    initial: dict
+    trunk_rms: float | None
+    com_depression_error: float | None
+    nfev: int
+    n_failed: int
+    failures: list
+    success: bool
+    message: str
+    history: list = field(repr=False)
+    seed: int | None = None
+    elapsed: float = float("nan")
+    at_bound: list = field(default_factory=list)
+    bound_sides: dict = field(default_factory=dict)
+
+    def bound_report(self) -> str:
+        """The parameters at a bound, in words (``""`` if none)."""
+        return _bound_report(self.params, self.free, self.at_bound, self.bound_sides)
+
+    def summary(self) -> str:
+        """Plain-text summary: outcome, score, penalties, compressions, parameters, bounds."""
+        if not self.success:
+            head = "fit did NOT converge"
+        elif self.at_bound:
+            head = "fit converged, but with parameter(s) at a bound"
+        else:
+            head = "fit converged, all parameters inside their bounds"
+        lim = "unrestricted" if self.limit is None else f"limit {1e3 * self.limit:g} mm"
+        lines = [f"{head} (differential_evolution, seed {self.seed}, {self.elapsed:.1f} s)",
+                 f"objective {self.objective:.4g} % = score {self.score:.4g} % + foot penalty "
+                 f"{self.foot_penalty:.3g} % + wobbling penalty {self.wobbling_penalty:.3g} % ({lim})",
+                 "  " + ", ".join(f"{k} {v:.3g} %" for k, v in self.components.items()),
+                 f"largest foot displacement: vertical {1e3 * self.d_vertical:.1f} mm, horizontal "
+                 f"{1e3 * self.d_horizontal:.1f} mm; contact {1e3 * self.contact_time:.1f} ms",
+                 f"{self.nfev} simulations, {self.n_failed} failed"]
+        for k, v in self.params.items():
+            lo, hi = self.free[k]
+            mark = f"  <- at its {self.bound_sides.get(k, '')} bound" if k in self.at_bound else ""
+            lines.append(f"  {k} = {v:.6g}  [{lo:.4g}, {hi:.4g}]{' log' if k in self.log else ''}{mark}")
+        if self.at_bound:
+            lines.append(f"AT A BOUND: {self.bound_report()} (the bound, not the data, may set "
+                         f"{'its' if len(self.at_bound) == 1 else 'their'} value)")
+        lines.append(f"message: {self.message}")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.summary()
+
+    def as_dict(self) -> dict:
+        """JSON-friendly summary (no curves, no model)."""
+        return {"params": dict(self.params), "free": {k: list(v) for k, v in self.free.items()},
+                "log": list(self.log), "objective": self.objective, "score": self.score,
+                "components": dict(self.components), "foot_penalty": self.foot_penalty,
+                "wobbling_penalty": self.wobbling_penalty, "limit": self.limit,
+                "d_horizontal": self.d_horizontal, "d_vertical": self.d_vertical,
+                "compression": dict(self.compression), "horizontal": dict(self.horizontal),
+                "excursions": dict(self.excursions), "contact_time": self.contact_time,
+                "trunk_rms": self.trunk_rms, "com_depression_error": self.com_depression_error,
+                "nfev": self.nfev, "n_failed": self.n_failed, "success": self.success,
+                "message": self.message, "seed": self.seed, "elapsed": self.elapsed,
+                "at_bound": list(self.at_bound), "bound_sides": dict(self.bound_sides)}
+
+
+def _compass(obj, u0, f0, *, step=0.05, min_step=1e-3, max_evals=2000):
+    """Vectorised compass search in the unit cube: each iteration is one sweep of 2n points.
+
+    From ``u0``, every coordinate is moved by +-``step`` (clipped to
+    [0, 1]); the best point replaces the current one if it is better,
+    otherwise the step is halved, until it falls below ``min_step``
+    (Lewis & Torczon's compass search, which needs no gradient: the
+    time-to-peak terms of the objective are piecewise constant).
+    """
+    u = np.asarray(u0, dtype=float).copy()
+    f = float(f0)
+    n = u.size
+    evals = 0
+    iters = 0
+    while step >= min_step and evals < max_evals:
+        U = np.repeat(u[:, None], 2 * n, axis=1)
+        U[np.arange(n), np.arange(n)] += step
+        U[np.arange(n), n + np.arange(n)] -= step
+        U = np.clip(U, 0.0, 1.0)
+        J = obj(obj.to_x(U))
+        evals += 2 * n
+        iters += 1
+        k = int(np.argmin(J))
+        if J[k] < f:
+            u, f = U[:, k].copy(), float(J[k])
+        else:
+            step /= 2.0
+    return u, f, evals, iters, step
+
+
+def fit_planar(model, target, free: Mapping[str, tuple], *, limit=None, wobbling_limits=None,
+               foot_contacts=None, q0=None, u0=None, com_velocity=None, touchdown: bool = True,
+               t_end: float | None = None, popsize: int = 10, maxiter: int = 100, tol: float = 1e-3,
+               mutation=(0.5, 1.0), recombination: float = 0.7, init: str = "latinhypercube",
+               seed: int | None = 0, polish: bool = True, polish_evals: int | None = None,
+               rtol: float = 1e-8, atol: float = 1e-10, h_max: float = 1e-3,
+               max_steps: int = 500_000, failure_cost: float = 1000.0) -> PlanarFitResult:
+    """Fit a planar model's free parameters to a target contact with Allen et al.'s objective.
+
+    Minimises score + foot penalty + wobbling penalty
+    (:class:`PlanarObjective`, :mod:`runimpact.matching`) over the free
+    parameters by :func:`scipy.optimize.differential_evolution`, each
+    generation one :func:`runimpact.planar.sweep`, then (``polish``) a
+    vectorised compass search from the best member, each iteration one
+    sweep of ``2 n_free`` points.  (Why differential evolution rather than
+    Allen et al.'s micro-GA: see the comment above :data:`PLANAR_INITIAL`.)
+
+    Parameters
+    ----------
+    model : runimpact.planar.PlanarModel
+    target : runimpact.matching.StanceTarget
+    free : mapping
+        Free name -> ``(low, high)`` or ``(low, high, "log")`` [SI] (see
+        :class:`PlanarObjective`).
+    limit : float, str or None
+        Foot-compression limit [m], ``"20 mm"``, ``"40 mm"`` or
+        ``"unrestricted"``/None.
+    wobbling_limits, foot_contacts, q0, u0, com_velocity, touchdown, t_end
+        See :class:`PlanarObjective`.
+    popsize, maxiter, tol, mutation, recombination, init
+        Of :func:`scipy.optimize.differential_evolution` (population
+        ``popsize * n_free``).
+    seed : int or None
+        Seed of the search (default 0: reproducible).
+    polish : bool
+        Polish with the compass search.
+    polish_evals : int, optional
+        Largest number of polish evaluations (default ``100 n_free``).
+    rtol, atol, h_max, max_steps
+        Integrator settings.
+    failure_cost : float
+        Objective of a failed run [%].
+
+    Returns
+    -------
+    PlanarFitResult
+
+    Raises
+    ------
+    ValueError
+        For unknown free names (with a did-you-mean hint), bad bounds, or
+        bounds that give an invalid model.
+    runimpact.planar.PlanarSimulationError
+        If the model fails at the fitted parameters.
+
+    Warns
+    -----
+    FitBoundWarning
+        If a fitted value ends within 0.1 % of its search range from a
+        bound (in the search coordinate).
+    """
+    from . import matching as _mt
+    from . import planar
+
+    start = time.perf_counter()
+    obj = PlanarObjective(model, target, free, limit=limit, wobbling_limits=wobbling_limits,
+                          foot_contacts=foot_contacts, q0=q0, u0=u0, com_velocity=com_velocity,
+                          touchdown=touchdown, t_end=t_end, rtol=rtol, atol=atol, h_max=h_max,
+                          max_steps=max_steps, failure_cost=failure_cost)
+    n = len(obj.names)
+    obj.stage = "differential_evolution"
+    de = optimize.differential_evolution(
+        lambda U: obj(obj.to_x(np.asarray(U, dtype=float).reshape(n, -1))), [(0.0, 1.0)] * n,
+        maxiter=int(maxiter), popsize=int(popsize), tol=tol, mutation=mutation,
+        recombination=recombination, init=init, polish=False, updating="deferred", vectorized=True,
+        rng=np.random.default_rng(seed))
+    u = np.asarray(de.x, dtype=float)
+    f = float(de.fun)
+    ok = bool(de.success)
+    messages = [f"differential_evolution: {de.message} ({de.nit} generations, objective {f:.4g} %)"]
+    if polish:
+        obj.stage = "compass"
+        u2, f2, evals, iters, step = _compass(obj, u, f, max_evals=polish_evals or 100 * n)
+        messages.append(f"compass search: {evals} evaluations, {iters} iterations, objective "
+                        f"{f:.4g} -> {min(f, f2):.4g} %, final step {step:.2g}")
+        if f2 < f:
+            u, f = u2, f2
+    obj.stage = "final"
+    x = obj.to_x(u[:, None])[:, 0]
+    ev = obj.evaluate(x[:, None])
+    if ev["status"][0] < 0:
+        where = ", ".join(f"{k} = {v:.6g}" for k, v in zip(obj.names, x))
+        raise planar.PlanarSimulationError(f"the model fails at the fitted parameters ({where})",
+                                           status=int(ev["status"][0]))
+    params = {k: float(v) for k, v in zip(obj.names, x)}
+    X, p_over, q0f, u0f, velf = obj._inputs(x[:, None])
+    fitted = model.with_params(**{k: float(v[0]) for k, v in p_over.items()})
+    q0s = {k: float(np.ravel(v)[0]) for k, v in q0f.items()}
+    u0s = {k: float(np.ravel(v)[0]) for k, v in u0f.items()}
+    vel = None if velf is None else tuple(float(np.ravel(v)[0]) for v in velf)
+    res = planar.simulate(fitted, obj.t_end, q0=q0s, u0=u0s, com_velocity=vel, touchdown=obj.touchdown,
+                          stop_at_takeoff=True, **obj.settings)
+    free_bounds = {k: (float(a), float(b)) for k, a, b in zip(obj.names, obj.lower, obj.upper)}
+    sides = bounds_reached({k: float(v) for k, v in zip(obj.names, u)},
+                           {k: (0.0, 1.0) for k in obj.names})
+    at_bound = list(sides)
+    if at_bound:
+        report = _bound_report(params, free_bounds, at_bound, sides)
+        messages.append(f"at a bound: {report}")
+        warnings.warn(f"fit_planar: {len(at_bound)} fitted parameter(s) at a bound: {report}; the "
+                      f"bound, not the data, may set the value (widen the bounds, or accept a "
+                      f"physical limit)", FitBoundWarning, stacklevel=2)
+    sw = ev["sweep"]
+    names_c = [c.name for c in model.contacts]
+    trunk_rms = com_err = None
+    k_rec = target.n
+    if target.trunk_angle is not None:
+        a = res.segments[model.root].angle
+        trunk_rms = _mt.angle_rms_difference(a, target.trunk_angle, min(a.size, k_rec))
+    if target.com_z is not None:
+        com_err = _mt.com_depression(res.com[:, 1]) - _mt.com_depression(target.com_z)
+    lim = _mt._limit(limit)
+    return PlanarFitResult(
+        params=params, free=free_bounds, log=[k for k, lg in zip(obj.names, obj.log) if lg],
+        objective=float(ev["objective"][0]), score=float(ev["score"][0]),
+        components={k: float(ev[k][0]) for k in ("fx", "fz", "tx", "tz", "mx", "mz")},
+        foot_penalty=float(ev["foot_penalty"][0]), wobbling_penalty=float(ev["wobbling_penalty"][0]),
+        limit=None if math.isinf(lim) else lim, d_horizontal=float(ev["d_horizontal"][0]),
+        d_vertical=float(ev["d_vertical"][0]),
+        compression={c: float(sw.max_compression(c)[0]) for c in names_c},
+        horizontal={c: float(sw.max_horizontal(c)[0]) for c in names_c},
+        excursions={w: float(v[0]) for w, v in ev["excursions"].items()},
+        contact_time=float(ev["contact_time"][0]), result=res, model=fitted,
+        initial={"q0": q0s, "u0": u0s, "com_velocity": vel, "touchdown": obj.touchdown},
+        trunk_rms=trunk_rms, com_depression_error=com_err, nfev=obj.nfev, n_failed=obj.n_failed,
+        failures=list(obj.failures), success=ok, message="; ".join(messages),
+        history=list(obj.history), seed=seed, elapsed=time.perf_counter() - start,
+        at_bound=at_bound, bound_sides=sides)
+
+
+__all__ += ["PLANAR_INITIAL", "PlanarObjective", "PlanarFitResult", "fit_planar"]

@@ -74,8 +74,21 @@ point's forces, compression and rate, the whole-body centre of mass (COM)
 position, velocity and acceleration, each segment's angle, angular velocity
 and acceleration, COM and points, each joint's angle and the force and
 moment the parent exerts on the child's subtree (Newton--Euler on the distal
-subtree, :meth:`PlanarModel.derive`), wobbling-mass displacements and
-coupling forces, and the mechanical energy.
+subtree, :meth:`PlanarModel.derive`), wobbling-mass displacements,
+excursions and coupling forces, and the mechanical energy.
+
+Sweeps
+------
+:func:`sweep` runs many parameter sets and initial conditions of one model
+in one compiled, parallel loop (the integrator of :func:`simulate`, the
+same steps: each run equals :func:`simulate` of its parameters), keeps the
+requested outputs on the grid and the largest and smallest value of
+others over each run (by default every contact point's compression and
+horizontal displacement and every wobbling mass's excursion: what Allen et
+al.'s penalties need, :mod:`runimpact.matching`), and reports each run's
+status and message (:class:`PlanarSweepResult`); a failed run is never
+dropped, and its extremes are NaN.  :meth:`PlanarModel.rigid` fixes every
+wobbling mass to its segment (the rigid pin-linked model of the same body).
 
 Parameters
 ----------
@@ -96,17 +109,19 @@ import dataclasses
 import keyword
 import math
 from dataclasses import dataclass, field
+import warnings
 from typing import Mapping
 
+import numba
 import numpy as np
 import sympy as sm
 from scipy.interpolate import PPoly, make_interp_spline
 from sympy.physics import mechanics as me
 
-from . import codegen
+from . import codegen, integrate
 from .constants import G
 from .contact import AllenHorizontalContact, ContactLaw, smooth_coulomb
-from .integrate import STATUS_MESSAGES
+from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES
 from .models import Parameter
 
 __all__ = [
@@ -128,7 +143,9 @@ __all__ = [
     "JointHistory",
     "WobblingHistory",
     "PlanarSimulationError",
+    "PlanarSweepResult",
     "simulate",
+    "sweep",
 ]
 
 
@@ -509,6 +526,48 @@ class AllenCoupling:
     def parameters(self) -> dict:
         return {"k7": self.k7, "k8": self.k8, "eps": self.eps}
 
+    @staticmethod
+    def coefficients(mass: float, frequency: float, damping_ratio: float,
+                     amplitude: float) -> tuple[float, float]:
+        """``(k7, k8)`` that give a wobbling mass a frequency and damping ratio at an amplitude.
+
+        The coupling is non-linear, so it has no natural frequency; for a
+        translation ``d`` of the wobbling mass along the segment (both ends
+        displaced alike, ``|r_i| = d``) its two ends exert ``2 k7 d^3``
+        and ``2 k8 d'``: a secant stiffness ``k = 2 k7 d^2`` and a damping
+        ``c = 2 k8``.  This returns the coefficients whose secant stiffness
+        at ``d = amplitude`` and damping give the linear oscillator
+        ``(mass, k, c)`` the frequency and damping ratio asked for:
+        ``k = m (2 pi f)^2``, ``k7 = k / (2 d^2)``,
+        ``k8 = zeta sqrt(k m)`` (``c = 2 zeta sqrt(k m)``).
+
+        Parameters
+        ----------
+        mass : float
+            Wobbling mass [kg], > 0.
+        frequency : float
+            Natural frequency of the equivalent linear oscillator [Hz], > 0.
+        damping_ratio : float
+            Its damping ratio [-], >= 0.
+        amplitude : float
+            Displacement at which the secant stiffness is matched [m], > 0.
+
+        Returns
+        -------
+        k7 : float
+            Cubic stiffness [N/m^3].
+        k8 : float
+            Damping [N s/m].
+        """
+        m = _positive("mass [kg]", mass)
+        f = _positive("frequency [Hz]", frequency)
+        d = _positive("amplitude [m]", amplitude)
+        zeta = _finite("damping_ratio", damping_ratio)
+        if zeta < 0:
+            raise ValueError(f"damping_ratio must be >= 0, got {damping_ratio!r}")
+        k = m * (2.0 * math.pi * f) ** 2
+        return k / (2.0 * d * d), zeta * math.sqrt(k * m)
+
 
 @dataclass(frozen=True)
 class LinearCoupling:
@@ -686,12 +745,17 @@ class ContactPoint:
 
 # ======================================================================== model
 class PlanarSimulationError(RuntimeError):
-    """The integrator failed on a planar model; ``status`` and ``t_reached`` [s] tell where."""
+    """The integrator failed on a planar model; ``status`` and ``t_reached`` [s] tell where.
 
-    def __init__(self, message, status=None, t_reached=None):
+    A failed :func:`sweep` sets ``status`` to every run's status and
+    ``result`` to the :class:`PlanarSweepResult` (good runs intact).
+    """
+
+    def __init__(self, message, status=None, t_reached=None, result=None):
         super().__init__(message)
         self.status = status
         self.t_reached = t_reached
+        self.result = result
 
 
 @dataclass
@@ -1182,6 +1246,48 @@ class PlanarModel:
         """Mass of every segment and wobbling mass [kg]."""
         return sum(s.mass for s in self.segments) + sum(w.mass for w in self.wobbling)
 
+    def rigid(self, name: str | None = None) -> "PlanarModel":
+        """The same body with every wobbling mass fixed to its segment (a rigid, pin-linked model).
+
+        Each segment's mass becomes its fixed part plus its wobbling masses
+        [kg]; its centre of mass the mass-weighted mean of theirs (at rest)
+        [m]; its moment of inertia the sum of theirs about the new centre
+        of mass (parallel-axis theorem) [kg m^2].  Joints, drives, base and
+        contact points are unchanged, so the rigid model has the same total
+        mass and, at rest, the same mass distribution.  Parameters used
+        only by the couplings are dropped.
+
+        Parameters
+        ----------
+        name : str, optional
+            Name of the new model (default ``"<name>-rigid"``).
+
+        Returns
+        -------
+        PlanarModel
+        """
+        if not self.wobbling:
+            return self if name is None else dataclasses.replace(self, name=name)
+        segs = []
+        for s in self.segments:
+            parts = [(s.mass, s.inertia, s.com)] + [(w.mass, w.inertia, w.com)
+                                                    for w in self.wobbling if w.segment == s.name]
+            m = sum(p[0] for p in parts)
+            cx = sum(p[0] * p[2][0] for p in parts) / m
+            cz = sum(p[0] * p[2][1] for p in parts) / m
+            inertia = sum(p[1] + p[0] * ((p[2][0] - cx) ** 2 + (p[2][1] - cz) ** 2) for p in parts)
+            segs.append(dataclasses.replace(s, mass=m, inertia=inertia, com=(cx, cz)))
+        used = {"g", "x_base", "z_base", "tau_anchor"}
+        for c in self.contacts:
+            used |= set(c.parameters())
+        for j in self.joints:
+            for tq in j.torque:
+                if isinstance(tq, RotationalSpringDamper):
+                    used |= set(tq.parameters.values())
+        params = {k: v for k, v in self.params.items() if k in used}
+        return dataclasses.replace(self, name=name or f"{self.name}-rigid", segments=tuple(segs),
+                                   wobbling=(), params=params)
+
     def __repr__(self):
         return (f"<PlanarModel {self.name!r}: {len(self.segments)} segments, "
                 f"{len(self.coordinate_names)} coordinates, {len(self.splines)} splines, "
@@ -1230,19 +1336,15 @@ class PlanarModel:
                              "(Base(fixed=False))")
         p = self.parameter_vector()
         self._check_time(0.0)
-        if touchdown:
-            if not self.contacts:
-                raise ValueError("parameter 'touchdown' needs contact points")
-            outs = self._outputs_at(c, y, p)
-            zmin = min(outs[c.output_names.index(f"contact.{cp.name}.z")] for cp in self.contacts)
-            y[names.index("z")] -= zmin
+        if touchdown and not self.contacts:
+            raise ValueError("parameter 'touchdown' needs contact points")
+        vel = None
         if com_velocity is not None:
-            vx, vz = (_finite("com_velocity[0] (vx)", com_velocity[0]),
-                      _finite("com_velocity[1] (vz)", com_velocity[1]))
-            outs = self._outputs_at(c, y, p)
-            y[n + names.index("x")] += vx - outs[c.output_names.index("com.vx")]
-            y[n + names.index("z")] += vz - outs[c.output_names.index("com.vz")]
-        return y
+            vel = (np.array([_finite("com_velocity[0] (vx)", com_velocity[0])]),
+                   np.array([_finite("com_velocity[1] (vz)", com_velocity[1])]))
+        Y = np.ascontiguousarray(y[None, :])
+        _place(self, c, Y, np.ascontiguousarray(p[None, :]), touchdown, vel)
+        return Y[0]
 
     @staticmethod
     def _outputs_at(c, y, p):
@@ -1592,6 +1694,8 @@ def _derive(model: PlanarModel) -> PlanarEquations:
         pre = f"wob.{w.name}"
         out[f"{pre}.x"], out[f"{pre}.z"] = wpos[w.name]
         out[f"{pre}.fx"], out[f"{pre}.fz"] = wob_force[w.name]
+        # Excursion of the centre of mass from its rest position in the segment [m].
+        out[f"{pre}.excursion"] = sm.sqrt(qmap[f"{w.name}_dx"] ** 2 + qmap[f"{w.name}_dz"] ** 2)
     kinetic = zero
     gravity = zero
     for (bname, host, m, I, c2, ang) in body_info:
@@ -1709,11 +1813,15 @@ class WobblingHistory:
         Centre of mass (x, z) in the ground frame [m].
     force : ndarray (m, 2)
         Total coupling force on the wobbling mass (x, z) [N].
+    excursion : ndarray (m,)
+        Distance of the centre of mass from its rest position,
+        ``|(dx, dz)|`` [m] (what Allen et al.'s wobbling penalty limits).
     """
 
     displacement: np.ndarray
     com: np.ndarray
     force: np.ndarray
+    excursion: np.ndarray
 
 
 @dataclass
@@ -1820,7 +1928,12 @@ def simulate(model: PlanarModel, t_end: float, *, q0=None, u0=None, com_velocity
         For invalid input (the message names it), e.g. a spline that does
         not cover ``[0, t_end]``.
     PlanarSimulationError
-        If the integrator fails.
+        If the integrator fails (its status), an output is not finite
+        (status -3), or the output grid does not resolve the peak GRF
+        (status -5: the largest vertical GRF at the integrator's steps
+        exceeds the output's largest by more than
+        :data:`~runimpact.integrate.PEAK_RESOLUTION`; reduce ``dt``), as
+        :func:`sweep` reports it for each of its runs.
     """
     if params:
         model = model.with_params(**params)
@@ -1831,7 +1944,7 @@ def simulate(model: PlanarModel, t_end: float, *, q0=None, u0=None, com_velocity
     y0 = model.initial_state(q0, u0, com_velocity, touchdown)
     res = c.run(y0, p, float(t_end), float(dt), float(rtol), float(atol), float(h_max),
                 int(max_steps), bool(stop_at_takeoff))
-    t, y, status, nfev = res[0], res[1], int(res[2]), int(res[3])
+    t, y, status, nfev, peak = res[0], res[1], int(res[2]), int(res[3]), res[5]
     if status < 0:
         raise PlanarSimulationError(
             f"simulation of {model.name!r} failed at t = {t[-1]:.6g} s: "
@@ -1839,6 +1952,19 @@ def simulate(model: PlanarModel, t_end: float, *, q0=None, u0=None, com_velocity
     outs = np.empty((len(t), len(c.output_names)))
     dy = np.empty_like(y)
     c.evaluate(np.ascontiguousarray(y), p, outs, dy)
+    bad = ~np.all(np.isfinite(outs), axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise PlanarSimulationError(
+            f"simulation of {model.name!r}: the outputs are not finite at t = {t[i]:.6g} s "
+            f"(a singular configuration)", status=-3, t_reached=float(t[i]))
+    grf = outs[:, c.output_names.index("grf_z")]
+    if peak[0] > 0 and np.max(grf) < (1 - PEAK_RESOLUTION) * peak[0]:
+        raise PlanarSimulationError(
+            f"simulation of {model.name!r}: the output interval dt = {dt:g} s does not resolve the "
+            f"ground reaction force: its largest value at the integrator's steps is {peak[0]:.6g} N "
+            f"at t = {peak[1]:.6g} s, the output's largest is {np.max(grf):.6g} N. Reduce dt.",
+            status=-5, t_reached=float(t[-1]))
     return _result(model, c, t, y, outs, status, nfev)
 
 
@@ -1878,7 +2004,8 @@ def _result(model, c, t, y, outs, status, nfev) -> PlanarResult:
         pre = f"wob.{w.name}"
         wobbling[w.name] = WobblingHistory(
             displacement=np.column_stack([q[f"{w.name}_dx"], q[f"{w.name}_dz"]]),
-            com=xy(f"{pre}.x", f"{pre}.z"), force=xy(f"{pre}.fx", f"{pre}.fz"))
+            com=xy(f"{pre}.x", f"{pre}.z"), force=xy(f"{pre}.fx", f"{pre}.fz"),
+            excursion=O[f"{pre}.excursion"])
     grf = O["grf_z"]
     takeoff = None
     if model.contacts:
@@ -1894,3 +2021,503 @@ def _result(model, c, t, y, outs, status, nfev) -> PlanarResult:
         com_acceleration=xy("com.ax", "com.az"), segments=segments, joints=joints,
         wobbling=wobbling, energy={k: O[f"energy.{k}"] for k in ("kinetic", "gravity", "elastic")},
         takeoff=takeoff, status=status, nfev=nfev, outputs=O, model=model)
+
+
+# ======================================================================= sweeps
+# Compiled kernels, built on first use (and cached on disk by Numba): the
+# initial placement of many runs, and many runs of the integrator with the
+# outputs the caller needs evaluated on their grids.
+_KERNELS: dict[str, object] = {}
+
+
+def _place_rows(rhs, outputs, Y, P, clock, n_out, touch, iz, zidx, setvel, iux, iuz, ivx, ivz,
+                VX, VZ):
+    """Touchdown placement and COM velocity of every row of ``Y`` (in place).
+
+    The arithmetic of :meth:`PlanarModel.initial_state` (which calls this
+    with one row): ``z`` lowered by the lowest contact point's height, then
+    the base's ``x``, ``z`` rates raised by the difference between the
+    wanted and the actual COM velocity.
+    """
+    n = Y.shape[1]
+    dy = np.empty(n)
+    out = np.empty(n_out)
+    for r in range(Y.shape[0]):
+        if touch:
+            rhs(Y[r, clock], Y[r], P[r], dy)
+            outputs(Y[r], P[r], dy, out)
+            zmin = out[zidx[0]]
+            for k in range(1, zidx.shape[0]):
+                if out[zidx[k]] < zmin:
+                    zmin = out[zidx[k]]
+            Y[r, iz] -= zmin
+        if setvel:
+            rhs(Y[r, clock], Y[r], P[r], dy)
+            outputs(Y[r], P[r], dy, out)
+            Y[r, iux] += VX[r] - out[ivx]
+            Y[r, iuz] += VZ[r] - out[ivz]
+
+
+def _sweep_rows(dopri5, rhs, grf, outputs, Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                clock, n_out, rec, ext, peak_resolution, R, EMAX, EMIN, n_valid, status, nfev,
+                takeoff):
+    """:func:`runimpact.integrate.dopri5` for every row of ``Y0``/``P``, outputs on the grid.
+
+    ``dopri5`` and ``peak_resolution`` are arguments, not globals, so that
+    this kernel's disk cache never keeps an older integrator (Numba's cache
+    follows the file that defines a function, not the functions it calls).
+
+    For each run: the outputs ``rec`` on the grid rows (``R``), the largest
+    and smallest of the outputs ``ext`` over the grid rows (``EMAX``,
+    ``EMIN``), the first take-off time located by the integrator
+    (``takeoff``, NaN if none), the number of grid rows, the status and the
+    evaluations.  A run whose outputs are not finite gets status -3; one
+    whose grid misses its GRF peak (:data:`~runimpact.integrate.PEAK_RESOLUTION`)
+    status -5, as :func:`simulate` raises them.
+    """
+    for r in numba.prange(Y0.shape[0]):
+        t, y, st, nf, ev, peak = dopri5(rhs, grf, Y0[r], P[r], t_end, dt, rtol, atol, h_max,
+                                        max_steps, stop)
+        m = min(t.shape[0], R.shape[1])
+        # The take-off row is appended off the grid; keep grid rows only.
+        if m > 1 and abs(t[m - 1] - (m - 1) * dt) > 1e-9 * dt:
+            m -= 1
+        dy = np.empty(Y0.shape[1])
+        out = np.empty(n_out)
+        for k in range(ext.shape[0]):
+            EMAX[r, k] = -np.inf
+            EMIN[r, k] = np.inf
+        finite = True
+        f_max = 0.0
+        for i in range(m):
+            rhs(y[i, clock], y[i], P[r], dy)
+            outputs(y[i], P[r], dy, out)
+            for k in range(n_out):
+                if not np.isfinite(out[k]):
+                    finite = False
+            f = grf(y[i], P[r])
+            if f > f_max:
+                f_max = f
+            for k in range(rec.shape[0]):
+                R[r, i, k] = out[rec[k]]
+            for k in range(ext.shape[0]):
+                v = out[ext[k]]
+                if v > EMAX[r, k]:
+                    EMAX[r, k] = v
+                if v < EMIN[r, k]:
+                    EMIN[r, k] = v
+        if st >= 0 and not finite:
+            st = -3
+        if st >= 0 and peak[0] > 0.0 and f_max < (1.0 - peak_resolution) * peak[0]:
+            st = -5
+        n_valid[r] = m
+        status[r] = st
+        nfev[r] = nf
+        takeoff[r] = ev[0] if ev.shape[0] > 0 else np.nan
+
+
+def _kernel(name: str):
+    """The compiled kernel ``name`` ("place" or "sweep"), compiled or loaded on first use."""
+    if name not in _KERNELS:
+        from numba import types as nt
+        vec, mat, i8, f8, b1 = nt.float64[::1], nt.float64[:, ::1], nt.int64, nt.float64, nt.boolean
+        ivec = nt.int64[::1]
+        rhs_t = nt.FunctionType(integrate.RHS_SIGNATURE)
+        grf_t = nt.FunctionType(integrate.GRF_SIGNATURE)
+        out_t = nt.FunctionType(codegen.OUTPUTS_DY_SIGNATURE)
+        if name == "place":
+            sig = nt.void(rhs_t, out_t, mat, mat, i8, i8, b1, i8, ivec, b1, i8, i8, i8, i8, vec, vec)
+            _KERNELS[name] = numba.njit(sig, cache=True, error_model="numpy")(_place_rows)
+        else:
+            dop_t = nt.FunctionType(integrate._DOPRI5_SIGNATURE)
+            sig = nt.void(dop_t, rhs_t, grf_t, out_t, mat, mat, f8, f8, f8, f8, f8, i8, b1, i8, i8,
+                          ivec, ivec, f8, nt.float64[:, :, ::1], mat, mat, ivec, ivec, ivec, vec)
+            _KERNELS[name] = numba.njit(sig, cache=True, parallel=True,
+                                        error_model="numpy")(_sweep_rows)
+    return _KERNELS[name]
+
+
+def _place(model: "PlanarModel", c, Y, P, touchdown: bool, velocity) -> None:
+    """Touchdown placement and COM velocity of the rows of ``Y`` (in place; see :func:`_place_rows`)."""
+    if not touchdown and velocity is None:
+        return
+    names = model.coordinate_names
+    n = len(names)
+    outn = c.output_names
+    if touchdown:
+        iz = names.index("z")
+        zidx = np.array([outn.index(f"contact.{cp.name}.z") for cp in model.contacts], dtype=np.int64)
+    else:
+        iz, zidx = 0, np.zeros(1, dtype=np.int64)
+    if velocity is not None:
+        iux, iuz = n + names.index("x"), n + names.index("z")
+        vx = np.ascontiguousarray(velocity[0], dtype=float)
+        vz = np.ascontiguousarray(velocity[1], dtype=float)
+    else:
+        iux = iuz = 0
+        vx = vz = np.zeros(Y.shape[0])
+    _kernel("place")(c.rhs, c.outputs, Y, P, int(c.clock), len(outn), bool(touchdown), int(iz), zidx,
+                     velocity is not None, int(iux), int(iuz), outn.index("com.vx"),
+                     outn.index("com.vz"), vx, vz)
+
+
+@dataclass
+class PlanarSweepResult:
+    """Results of many runs of one planar model on a common time grid (SI units).
+
+    Attributes
+    ----------
+    t : ndarray (m,)
+        Output times [s].
+    outputs : dict
+        Output name -> ndarray (runs, m) on the grid (e.g. ``"grf_z"``,
+        ``"grf_x"`` [N]); NaN after a run stopped (take-off or failure).
+    maxima, minima : dict
+        Output name -> ndarray (runs,): largest / smallest value over the
+        run's grid rows (e.g. ``"contact.heel.compression"`` [m]); NaN for
+        a failed run.
+    n_valid : ndarray (runs,)
+        Grid rows of each run (a failed run keeps the rows it computed
+        before it failed).
+    status : ndarray (runs,)
+        Integrator status of each run (negative: failed; see
+        :data:`~runimpact.integrate.STATUS_MESSAGES` and :attr:`messages`).
+    nfev : ndarray (runs,)
+        Right-hand-side evaluations of each run.
+    takeoff : ndarray (runs,)
+        First time the total vertical GRF fell to zero after contact [s],
+        located by bisection on the integrator's dense output; NaN if the
+        run did not take off.
+    params : dict
+        Swept parameter name -> ndarray (runs,) [SI].
+    initial : dict
+        Swept initial conditions -> ndarray (runs,): ``"q0.<coordinate>"``,
+        ``"u0.<coordinate>"`` [m, rad, m/s, rad/s], ``"com_velocity.x"``,
+        ``"com_velocity.z"`` [m/s].
+    states : ndarray (runs, n_state)
+        Initial state of every run (as :meth:`PlanarModel.initial_state`).
+    model : PlanarModel
+    """
+
+    t: np.ndarray
+    outputs: dict
+    maxima: dict
+    minima: dict
+    n_valid: np.ndarray
+    status: np.ndarray
+    nfev: np.ndarray
+    takeoff: np.ndarray
+    params: dict
+    initial: dict
+    states: np.ndarray
+    model: PlanarModel
+
+    def __len__(self):
+        return int(self.status.shape[0])
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Boolean mask of the runs that did not fail."""
+        return self.status >= 0
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Indices of the failed runs."""
+        return np.flatnonzero(self.status < 0)
+
+    @property
+    def messages(self) -> list[str]:
+        """The status message of every run."""
+        return [STATUS_MESSAGES.get(int(s), f"unknown status {int(s)}") for s in self.status]
+
+    @property
+    def grf_z(self) -> np.ndarray:
+        """Vertical GRF [N] (runs, m), if recorded."""
+        return self.outputs["grf_z"]
+
+    @property
+    def grf_x(self) -> np.ndarray:
+        """Horizontal GRF [N] (runs, m), if recorded."""
+        return self.outputs["grf_x"]
+
+    def curve(self, i: int, name: str = "grf_z"):
+        """``(t, values)`` of run ``i`` without padding."""
+        k = int(self.n_valid[i])
+        return self.t[:k], self.outputs[name][i, :k]
+
+    def max_compression(self, contact: str) -> np.ndarray:
+        """Largest vertical compression of a contact point in each run [m]."""
+        return self.maxima[f"contact.{contact}.compression"]
+
+    def max_horizontal(self, contact: str) -> np.ndarray:
+        """Largest horizontal displacement ``|s|`` of a contact point in each run [m]."""
+        name = f"contact.{contact}.s"
+        return np.maximum(self.maxima[name], -self.minima[name])
+
+    def max_excursion(self, wobbling: str) -> np.ndarray:
+        """Largest excursion of a wobbling mass from its rest position in each run [m]."""
+        return self.maxima[f"wob.{wobbling}.excursion"]
+
+    def foot_displacements(self, contacts=None) -> tuple[np.ndarray, np.ndarray]:
+        """Largest horizontal and vertical displacement of any of ``contacts`` [m].
+
+        Parameters
+        ----------
+        contacts : sequence of str, optional
+            Contact point names (default every contact point of the model).
+
+        Returns
+        -------
+        d_horizontal, d_vertical : ndarray (runs,)
+            ``max |s|`` and ``max compression`` over the points and the run
+            [m]: the ``d`` of Allen et al.'s foot penalty
+            (:func:`runimpact.matching.foot_penalty`).
+        """
+        names = [cp.name for cp in self.model.contacts] if contacts is None else list(contacts)
+        if not names:
+            raise ValueError("the model has no contact points")
+        dv = np.max([self.max_compression(c) for c in names], axis=0)
+        dh = np.max([self.max_horizontal(c) for c in names], axis=0)
+        return dh, dv
+
+
+_ERRORS = ("raise", "warn", "ignore")
+
+
+def _did_you_mean(kind: str, name, known) -> str:
+    import difflib
+    close = difflib.get_close_matches(str(name), list(known), n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    return f"unknown {kind} {name!r}{hint}"
+
+
+def _column(label: str, v) -> np.ndarray:
+    try:
+        a = np.atleast_1d(np.asarray(v, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"values of {label!r} must be numbers, got {v!r:.80}") from None
+    if a.ndim != 1:
+        raise ValueError(f"values of {label!r} must be a scalar or a 1-D array, got shape {a.shape}")
+    return a
+
+
+def sweep(model: PlanarModel, params: Mapping[str, object] | None = None, t_end: float = 0.3, *,
+          q0: Mapping[str, object] | None = None, u0: Mapping[str, object] | None = None,
+          com_velocity=None, touchdown: bool = False,
+          outputs: tuple | list = ("grf_z", "grf_x"), extremes: tuple | list | None = None,
+          dt: float = 1e-4, rtol: float = 1e-8, atol: float = 1e-10, h_max: float = 1e-3,
+          max_steps: int = 2_000_000, stop_at_takeoff: bool = False, errors: str = "raise",
+          progress=None, memory_limit: float = 2 * 1024 ** 3) -> PlanarSweepResult:
+    """Simulate a planar model for many parameter sets and initial conditions in one compiled loop.
+
+    Run ``r`` is :func:`simulate` of ``model.with_params(**{k: v[r]})`` with
+    the initial conditions of run ``r`` (same integrator, same steps: equal
+    to rounding, ``tests/test_planar.py``).  The runs go to a compiled,
+    parallel kernel (``numba.prange`` over the runs; ``numba.set_num_threads``
+    limits the cores) in chunks of about 0.2 s, so that Ctrl-C stops a long
+    sweep within about a second and ``progress`` can report.  Only the
+    requested outputs are kept, on the grid, with the largest and smallest
+    value of the ``extremes`` over each run.
+
+    Parameters
+    ----------
+    model : PlanarModel
+    params : mapping, optional
+        Model parameter name -> values [SI] (arrays of equal length;
+        scalars broadcast).  Any named parameter (contact laws, couplings,
+        joint springs, segment geometry and masses); drive splines are not
+        swept (use :meth:`PlanarModel.with_drives` and another sweep).
+    t_end : float
+        Largest simulated time [s]; every spline must cover ``[0, t_end]``.
+    q0, u0 : mapping, optional
+        Coordinate name -> initial value [m or rad] / rate [m/s or rad/s],
+        scalars or arrays (one value per run), as in :func:`simulate`.
+    com_velocity : (vx, vz), optional
+        Whole-body COM velocity at t = 0 [m/s], scalars or arrays.
+    touchdown : bool
+        Lower the base so that the lowest contact point is at the ground
+        at t = 0 (each run with its own geometry).
+    outputs : sequence of str
+        Outputs kept on the grid (names of ``model.compiled().output_names``:
+        ``"grf_z"``, ``"grf_x"``, ``"seg.<segment>.angle"``, ``"com.z"``, ...).
+    extremes : sequence of str, optional
+        Outputs whose largest and smallest value over each run are kept;
+        default every contact point's compression and horizontal
+        displacement ``s`` and every wobbling mass's excursion.
+    dt, rtol, atol, h_max, max_steps, stop_at_takeoff
+        As in :func:`simulate`.
+    errors : {"raise", "warn", "ignore"}
+        What a failed run does: raise :class:`PlanarSimulationError` (its
+        ``result`` holds the whole :class:`PlanarSweepResult`, good runs
+        intact), issue a ``RuntimeWarning``, or nothing.  Whatever the
+        choice, every run's status and message are in the result.
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk.
+    memory_limit : float
+        Largest memory the outputs may take [bytes]; a larger sweep is
+        refused before it starts.
+
+    Returns
+    -------
+    PlanarSweepResult
+
+    Raises
+    ------
+    ValueError
+        For an unknown parameter, coordinate or output (with a did-you-mean
+        hint), an invalid value (the message names the run), arrays of
+        different lengths, invalid settings, or outputs above
+        ``memory_limit``.
+    PlanarSimulationError
+        If a run fails and ``errors="raise"``.
+    """
+    import time as _time
+
+    _settings(t_end, dt, rtol, atol, h_max)
+    if errors not in _ERRORS:
+        raise ValueError(f"errors must be one of {_ERRORS}, got {errors!r}")
+    if not isinstance(max_steps, (int, np.integer)) or isinstance(max_steps, bool) or max_steps < 1:
+        raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
+    model._check_time(float(t_end))
+    params = dict(params or {})
+    known = {p.name: p for p in model.parameters}
+    for k in params:
+        if k not in known:
+            raise ValueError(f"model {model.name!r}: " + _did_you_mean("parameter", k, known))
+    names = model.coordinate_names
+    columns: dict[str, np.ndarray] = {}
+    for k, v in params.items():
+        columns[k] = _column(k, v)
+    init: dict[str, np.ndarray] = {}
+    for label, d in (("q0", q0), ("u0", u0)):
+        for k, v in dict(d or {}).items():
+            if k not in names:
+                raise ValueError(f"parameter {label!r}: " + _did_you_mean("coordinate", k, names)
+                                 + f"; the coordinates are {names}")
+            init[f"{label}.{k}"] = _column(f"{label}[{k!r}]", v)
+    if com_velocity is not None:
+        try:
+            vx, vz = com_velocity
+        except (TypeError, ValueError):
+            raise ValueError(f"com_velocity must be a pair (vx, vz) [m/s], got {com_velocity!r}") from None
+        init["com_velocity.x"] = _column("com_velocity[0] (vx)", vx)
+        init["com_velocity.z"] = _column("com_velocity[1] (vz)", vz)
+        if model.base.fixed:
+            raise ValueError("parameter 'com_velocity' needs a free base (Base(fixed=False))")
+    if touchdown:
+        if model.base.fixed:
+            raise ValueError("parameter 'touchdown' needs a free base (Base(fixed=False))")
+        if not model.contacts:
+            raise ValueError("parameter 'touchdown' needs contact points")
+    allcols = {**columns, **init}
+    lengths = {len(a) for a in allcols.values() if len(a) != 1}
+    if len(lengths) > 1:
+        raise ValueError(f"swept arrays differ in length: { {k: len(a) for k, a in allcols.items()} }")
+    runs = lengths.pop() if lengths else 1
+    for k, a in allcols.items():
+        if not np.all(np.isfinite(a)):
+            r = int(np.flatnonzero(~np.isfinite(a))[0])
+            raise ValueError(f"run {r}: {k!r} must be finite, got {a[r]!r}")
+    columns = {k: np.broadcast_to(a, (runs,)).copy() for k, a in columns.items()}
+    init = {k: np.broadcast_to(a, (runs,)).copy() for k, a in init.items()}
+
+    c = model.compiled()
+    outn = list(c.output_names)
+    if extremes is None:
+        extremes = [f"contact.{cp.name}.{q}" for cp in model.contacts for q in ("compression", "s")]
+        extremes += [f"wob.{w.name}.excursion" for w in model.wobbling]
+    outputs, extremes = list(outputs), list(extremes)
+    for o in outputs + extremes:
+        if o not in outn:
+            raise ValueError(f"model {model.name!r}: " + _did_you_mean("output", o, outn))
+    n_grid = int(np.floor(float(t_end) / float(dt) + 1e-9)) + 1
+    need = 8.0 * runs * (n_grid * len(outputs) + 2 * len(extremes) + c.n_state)
+    if need > memory_limit:
+        raise ValueError(f"the sweep's outputs would take {need / 1024 ** 3:.2f} GiB ({runs} runs x "
+                         f"{n_grid} samples x {len(outputs)} outputs), more than memory_limit = "
+                         f"{memory_limit / 1024 ** 3:.2f} GiB: split the sweep, raise dt or keep "
+                         f"fewer outputs")
+
+    # Parameter vectors: the model's, with the swept named parameters set.
+    base = model.parameter_vector()
+    P = np.repeat(base[None, :], runs, axis=0)
+    pnames = c.param_names
+    for k, a in columns.items():
+        P[:, pnames.index(k)] = a
+    # Validate every run's values (the message names the run).
+    if columns:
+        vals0 = model.values()
+        touched = set(columns)
+        laws = []
+        for cp in model.contacts:
+            for law in (cp.vertical, cp.horizontal):
+                if law is not None:
+                    if set(law.parameters) & touched:
+                        laws.append(law)
+        for r in range(runs):
+            try:
+                for k, a in columns.items():
+                    known[k].checked(a[r])
+                if laws:
+                    vals = dict(vals0)
+                    vals.update({k: float(a[r]) for k, a in columns.items()})
+                    for law in laws:
+                        law.validate(vals)
+            except ValueError as err:
+                raise ValueError(f"run {r}: {err}") from None
+    # Initial states: coordinates and rates, then touchdown placement and COM velocity.
+    n = len(names)
+    Y0 = np.zeros((runs, c.n_state))
+    for i, k in enumerate(names):
+        if f"q0.{k}" in init:
+            Y0[:, i] = init[f"q0.{k}"]
+        if f"u0.{k}" in init:
+            Y0[:, n + i] = init[f"u0.{k}"]
+    vel = (init["com_velocity.x"], init["com_velocity.z"]) if com_velocity is not None else None
+    _place(model, c, Y0, P, bool(touchdown), vel)
+
+    rec = np.array([outn.index(o) for o in outputs], dtype=np.int64)
+    ext = np.array([outn.index(o) for o in extremes], dtype=np.int64)
+    R = np.full((runs, n_grid, len(outputs)), np.nan)
+    EMAX = np.full((runs, len(extremes)), np.nan)
+    EMIN = np.full((runs, len(extremes)), np.nan)
+    n_valid = np.zeros(runs, dtype=np.int64)
+    status = np.zeros(runs, dtype=np.int64)
+    nfev = np.zeros(runs, dtype=np.int64)
+    takeoff = np.full(runs, np.nan)
+    kern = _kernel("sweep")
+    args = (float(t_end), float(dt), float(rtol), float(atol), float(h_max), int(max_steps),
+            bool(stop_at_takeoff), int(c.clock), len(outn), rec, ext, float(PEAK_RESOLUTION))
+    done = 0
+    chunk = max(1, 2 * numba.get_num_threads())
+    while done < runs:
+        stop = min(runs, done + chunk)
+        t0 = _time.perf_counter()
+        kern(integrate.dopri5, c.rhs, c.grf, c.outputs, Y0[done:stop], P[done:stop], *args, R[done:stop],
+             EMAX[done:stop], EMIN[done:stop], n_valid[done:stop], status[done:stop],
+             nfev[done:stop], takeoff[done:stop])
+        per_run = max(_time.perf_counter() - t0, 1e-6) / (stop - done)
+        chunk = int(min(max(1, 2 * (stop - done)), max(1.0, 0.2 / per_run)))
+        done = stop
+        if progress is not None:
+            progress(done, runs)
+    failed = status < 0
+    EMAX[failed] = np.nan          # a failed run's extremes are never mistaken for a whole run's
+    EMIN[failed] = np.nan
+    result = PlanarSweepResult(
+        t=np.arange(n_grid) * float(dt), outputs={o: R[:, :, i] for i, o in enumerate(outputs)},
+        maxima={o: EMAX[:, i] for i, o in enumerate(extremes)},
+        minima={o: EMIN[:, i] for i, o in enumerate(extremes)}, n_valid=n_valid, status=status,
+        nfev=nfev, takeoff=takeoff, params=columns, initial=init, states=Y0, model=model)
+    if failed.any():
+        by = {}
+        for r in np.flatnonzero(failed):
+            by.setdefault(int(status[r]), []).append(int(r))
+        parts = [f"{STATUS_MESSAGES.get(k, k)} (runs {v[:10]}{'...' if len(v) > 10 else ''})"
+                 for k, v in sorted(by.items())]
+        msg = f"sweep of {model.name!r}: {int(failed.sum())} of {runs} runs failed: " + "; ".join(parts)
+        if errors == "raise":
+            raise PlanarSimulationError(msg, status=status, result=result)
+        if errors == "warn":
+            warnings.warn(msg, RuntimeWarning, stacklevel=2)
+    return result
