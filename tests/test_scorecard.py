@@ -91,7 +91,7 @@ def test_planned_chapters(targets):
     assert chapters[CLAIM_ID] == "one-body"
     assert chapters["wright98.pendulum.setup"] == "shoes"
     assert chapters["mh09.shoe.slopes"] == "miller-hamill"
-    assert chapters["akyy12.objective"] == "allen"
+    assert chapters["akyy12.objective"] == "pin-linked"
 
 
 def test_summary_counts(entries):
@@ -151,7 +151,7 @@ def test_cli_ids_and_targets(tmp_path, capsys):
     assert {d["status"] for d in data} == {"not-yet"}
     assert main(["scorecard", "--targets", str(path)]) == 0
     out = capsys.readouterr().out
-    assert "akyy12.claim.ordering" in out and "not-yet: 5" in out
+    assert "akyy12.claim.ordering" in out and "not-yet: 3" in out and "claim-fails: 2" in out
     assert main(["scorecard", "--targets", str(path), "--ids", "no.such.id"]) == 2
     assert main(["scorecard", "--targets", str(tmp_path / "missing.csv")]) == 2
 
@@ -424,7 +424,7 @@ def test_project_targets(tmp_path):
     assert not {t.id for t in own} & {t.id for t in shared}
     # A project target is read like a shared one (one source for its published value).
     assert len(scorecard.published("akyy12.table1.totals")) == 9
-    assert scorecard.planned_chapter(scorecard.target("akyy12.table1.totals")) == "allen"
+    assert scorecard.planned_chapter(scorecard.target("akyy12.table1.totals")) == "pin-linked"
     # Ids are unique across the two files.
     head = ",".join(scorecard.TARGET_COLUMNS)
     dup = tmp_path / "own.csv"

@@ -349,7 +349,7 @@ PLANNED_BY_SOURCE = {
     "liu-nigg-2000": "liu-nigg",
     "wright-et-al-1998": "shoes",
     "miller-hamill-2009": "miller-hamill",
-    "allen-king-yeadon-2012": "allen",
+    "allen-king-yeadon-2012": "pin-linked",
 }
 #: Planned chapter of the review's targets, by id (the review spans chapters).
 PLANNED_BY_ID = {
@@ -370,7 +370,7 @@ def planned_chapter(target: Target) -> str:
     ``multi-body``, and ``liu-nigg`` for its claim about the LN model), else
     by source: Nigg & Liu 1999 and Liu & Nigg 2000 -> ``liu-nigg``, Wright
     et al. -> ``shoes``, Miller & Hamill -> ``miller-hamill``, Allen et al.
-    -> ``allen``.
+    -> ``pin-linked``.
     """
     if target.id in PLANNED_BY_ID:
         return PLANNED_BY_ID[target.id]

@@ -77,7 +77,9 @@ from .. import contact as _ct
 from .. import fit as _fit
 from .. import matching as _mt
 from .. import planar as _pl
+from ..matching import phase_score
 from ..book.scorecard import Outcome, find_shared, published, reproduces, target, tolerance
+from ..constants import G as _G
 
 __all__ = ["PAPER_FILENAME", "TOTALS_ID", "OBJECTIVE_ID", "PHASES", "CONDITIONS", "COMPONENTS",
            "ALTERNATIVE_SCORES", "PrintedRow", "RestoredRow", "RestoredTable", "MisreadingCheck",
@@ -102,27 +104,6 @@ _CONDITION = r"\d+\s*mm|unrestricted"
 _ROW = re.compile(rf"^\s*(?:(?P<phase>[a-z]+)\s+)?(?P<condition>{_CONDITION})\s+(?P<cells>.*?)\s*$",
                   re.IGNORECASE)
 _CELL = re.compile(r"\d+(?:\.\d+)?|\.\d+")
-
-
-def phase_score(fx, fz, tx, tz, mx, mz):
-    """The objective of one phase, ``S_i = RMS(fx, fz, (tx+mx)/2, (tz+mz)/2)``.
-
-    Parameters
-    ----------
-    fx, fz : float or array_like
-        RMS differences of the horizontal / vertical force histories, as %
-        of peak force [%].
-    tx, tz : float or array_like
-        Differences in time to peak horizontal / vertical force [%].
-    mx, mz : float or array_like
-        Differences in the magnitude of peak horizontal / vertical force [%].
-
-    Returns
-    -------
-    float or ndarray
-        S_i [%].
-    """
-    return ((fx ** 2 + fz ** 2 + ((tx + mx) / 2) ** 2 + ((tz + mz) / 2) ** 2) / 4) ** 0.5
 
 
 #: Other ways of combining the six components, for the chapter's contrast
@@ -649,8 +630,6 @@ INTERNAL_LOADING_ID = "akyy12.claim.internal_loading"
 #: The stored full fits of the designed experiment (a few kB), next to this module.
 EXPERIMENT_FILE = Path(__file__).with_name("pin_linked_experiment_fits.json")
 
-_G = 9.81
-
 
 @dataclass(frozen=True)
 class StanceDesign:
@@ -763,7 +742,11 @@ _AFTER = 0.01
 #: trunk angle [0.02 rad]), found once by :func:`refine_design` (least
 #: squares: the truth's simulated GRF against the designed GRF) and typed
 #: here: the designed input of the truth's joint angles.
-DESIGN_CORRECTIONS = (0.0,) * 24
+DESIGN_CORRECTIONS = (
+    -1.5252, -2.0289, -1.2482, -2.8247, -2.1853, -1.4611, -1.7201, -2.1541,
+    2.9087, 1.8575, 3.9399, 3.5735, -2.8798, -1.2075, -0.6621, 0.4333,
+    -1.2320, -1.2847, -0.9897, -1.9702, 2.3145, -1.1794, 0.3265, 1.5095,
+)
 
 
 def _rot(phi, v):
@@ -1141,7 +1124,7 @@ def truth_target(design: StanceDesign | None = None, corrections=None, *, dt: fl
     return stance_target(res, "designed truth"), res
 
 
-def refine_design(design: StanceDesign | None = None, start=None, max_nfev: int = 60) -> _np.ndarray:
+def refine_design(design: StanceDesign | None = None, start=None, max_nfev: int = 80) -> _np.ndarray:
     """Find the design corrections (offline; about 20 s): least squares of the truth's GRF.
 
     Minimises, over the 24 coefficients of :func:`designed_motion`, the
@@ -1149,8 +1132,8 @@ def refine_design(design: StanceDesign | None = None, start=None, max_nfev: int 
     samples over the contact, in BW), plus the trunk's deviation from
     ``lean`` (0.3 per 5 degrees at each knot), the take-off time's from the
     contact time (50 per second) and the coefficients themselves (0.1 per
-    cm or per 0.02 rad: the corrections stay small).  Its result, rounded,
-    is :data:`DESIGN_CORRECTIONS`.
+    cm or per 0.02 rad: the corrections stay small).  Its result from zero
+    corrections, rounded to four decimals, is :data:`DESIGN_CORRECTIONS`.
 
     Returns
     -------
@@ -1184,3 +1167,497 @@ def refine_design(design: StanceDesign | None = None, start=None, max_nfev: int 
 
     p0 = _np.zeros(24) if start is None else _np.asarray(start, dtype=float)
     return optimize.least_squares(resid, p0, diff_step=1e-3, max_nfev=max_nfev).x
+
+
+# ---------------------------------------------------------------------------
+# the fits of the designed experiment
+# ---------------------------------------------------------------------------
+
+#: Search ranges of the foot coefficients (log-scaled; three decades or more
+#: around plausible values, not centred on the truth's) [N/m, N/m^2,
+#: N s/m^2, 1/m, 1/m^2].  k6 (horizontal damping) stays at the model's value.
+FOOT_BOUNDS = {"k1": (1e3, 1e6), "k2": (1e5, 1e8), "k3": (1e3, 1e6), "k4": (0.1, 100.0),
+               "k5": (10.0, 1e5)}
+#: Search ranges of the wobbling couplings, as the frequency [Hz] and damping
+#: ratio [-] of the equivalent linear oscillator at 10 mm
+#: (:meth:`runimpact.planar.AllenCoupling.coefficients`): soft-tissue
+#: frequencies of a few hertz to a few tens of hertz, damping from light to
+#: critical.  Each wobbling mass gets its own k7, k8 ranges (log-scaled).
+WOBBLING_BOUNDS = {"frequency": (4.0, 50.0), "damping_ratio": (0.05, 1.0), "amplitude": 0.01}
+#: Half-widths of the touchdown velocity ranges around the recorded (here:
+#: designed) values: forward and vertical COM velocity [m/s], trunk angular
+#: velocity [rad/s] (Allen et al. fitted the initial velocities too).
+VELOCITY_SPREAD = (0.2, 0.2, 1.0)
+#: Settings of the stored full fits: rigid model (three seeds per limit) and
+#: wobbling model (one seed; its sweeps cost three times more).
+FIT_SETTINGS = {"popsize": 10, "maxiter": 300, "seeds": (0, 1, 2), "polish_evals": 6000}
+RECOVERY_SETTINGS = {"popsize": 10, "maxiter": 150, "seeds": (0,), "polish_evals": 6000}
+#: Settings of the reduced fit the book and the tests re-run (:func:`reduced_check`).
+REDUCED_SETTINGS = {"popsize": 5, "maxiter": 30, "seed": 0}
+#: Tolerances of the recovery of the truth by the wobbling model, stated
+#: before the fit: touchdown velocities [m/s] and trunk angular velocity
+#: [rad/s] (absolute); k3, k7, k8 (relative); k1 and k2 trade off against
+#: each other (both make the static force), so each law's static force
+#: ``k1 d + k2 d^2`` at the truth's largest compression of its points is
+#: checked instead (relative).
+RECOVERY_TOLERANCES = {"velocity": 0.02, "angular_velocity": 0.05, "k3": 0.20, "k7": 0.20,
+                       "k8": 0.20, "static_force": 0.05}
+#: A Table 2 compression "hits" the limit when within half its printed unit (1 mm) of it [m].
+LIMIT_HIT = 0.0005
+#: Smallest margin by which one condition's objective must exceed another's
+#: [percentage points]: Table 1's printed precision.
+ORDER_MARGIN = 0.1
+
+
+def foot_free(contacts=("h", "f"), *, horizontal: bool = True) -> dict:
+    """Free foot coefficients ``k1<x> ... k5<x>`` of each law suffix ``<x>`` with :data:`FOOT_BOUNDS`.
+
+    Parameters
+    ----------
+    contacts : sequence of str
+        Suffixes of the laws' parameter names (:func:`designed_body`: ``h``
+        heel, ``f`` ball and toe).
+    horizontal : bool
+        Include ``k4``, ``k5`` (else the vertical ``k1``--``k3`` only).
+    """
+    roles = ("k1", "k2", "k3", "k4", "k5") if horizontal else ("k1", "k2", "k3")
+    return {f"{r}{c}": (*FOOT_BOUNDS[r], "log") for c in contacts for r in roles}
+
+
+def velocity_free(initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
+    """Free touchdown velocities around those of ``initial`` (:func:`truth_initial`'s keys)."""
+    vx, vz = initial["com_velocity"]
+    w = float(dict(initial.get("u0") or {}).get("angle", 0.0))
+    return {"com_velocity.x": (vx - spread[0], vx + spread[0]),
+            "com_velocity.z": (vz - spread[1], vz + spread[1]),
+            "u0.angle": (w - spread[2], w + spread[2])}
+
+
+def rigid_free(initial: Mapping) -> dict:
+    """Free set of the rigid fits: 10 foot coefficients and 3 touchdown velocities."""
+    return {**foot_free(), **velocity_free(initial)}
+
+
+def wobbling_free(model: _pl.PlanarModel, initial: Mapping) -> dict:
+    """Free set of the recovery fit: vertical foot laws, every coupling, touchdown velocities.
+
+    The horizontal foot coefficients stay at the model's values (the recovery
+    fit asks whether the wobbling couplings are recovered; 15 free values
+    keep it within two minutes).  The couplings' ranges follow from
+    :data:`WOBBLING_BOUNDS` and each wobbling mass.
+    """
+    free = foot_free(horizontal=False)
+    (f0, f1), (z0, z1), amp = (WOBBLING_BOUNDS["frequency"], WOBBLING_BOUNDS["damping_ratio"],
+                               WOBBLING_BOUNDS["amplitude"])
+    for w in model.wobbling:
+        k7_lo, k8_lo = _pl.AllenCoupling.coefficients(w.mass, f0, z0, amp)
+        k7_hi, k8_hi = _pl.AllenCoupling.coefficients(w.mass, f1, z1, amp)
+        free[w.coupling.k7] = (k7_lo, k7_hi, "log")
+        free[w.coupling.k8] = (k8_lo, k8_hi, "log")
+    return {**free, **velocity_free(initial)}
+
+
+def fit_condition(target: _mt.StanceTarget, model: _pl.PlanarModel, free: Mapping, limit,
+                  initial: Mapping, *, seed: int = 0, popsize: int = 10, maxiter: int = 300,
+                  **kwargs) -> _fit.PlanarFitResult:
+    """One fit of ``model`` to ``target`` under a foot-compression limit (:func:`runimpact.fit.fit_planar`).
+
+    Parameters
+    ----------
+    target : runimpact.matching.StanceTarget
+    model : runimpact.planar.PlanarModel
+    free : mapping
+        Free set (e.g. :func:`rigid_free`).
+    limit : float, str or None
+        ``"20 mm"``, ``"40 mm"``, ``"unrestricted"`` or a length [m].
+    initial : mapping
+        ``q0``, ``com_velocity``, ``touchdown`` (:func:`truth_initial`).
+    seed, popsize, maxiter, **kwargs
+        Passed to :func:`runimpact.fit.fit_planar`.
+    """
+    return _fit.fit_planar(model, target, free, limit=limit, q0=initial.get("q0"),
+                           u0=initial.get("u0"), com_velocity=initial["com_velocity"],
+                           touchdown=initial.get("touchdown", True), seed=seed, popsize=popsize,
+                           maxiter=maxiter, **kwargs)
+
+
+def compression_experiment(target: _mt.StanceTarget, model: _pl.PlanarModel, initial: Mapping, *,
+                           limits=CONDITIONS, seeds=FIT_SETTINGS["seeds"],
+                           popsize: int = FIT_SETTINGS["popsize"],
+                           maxiter: int = FIT_SETTINGS["maxiter"],
+                           polish_evals: int = FIT_SETTINGS["polish_evals"]) -> dict:
+    """Fit a (rigid) model to a target under each foot-compression limit, with several seeds.
+
+    Returns
+    -------
+    dict
+        Limit -> list of :class:`runimpact.fit.PlanarFitResult` (one per seed).
+    """
+    free = rigid_free(initial)
+    return {lim: [fit_condition(target, model, free, lim, initial, seed=s, popsize=popsize,
+                                maxiter=maxiter, polish_evals=polish_evals) for s in seeds]
+            for lim in limits}
+
+
+def recovery_experiment(target: _mt.StanceTarget, model: _pl.PlanarModel, initial: Mapping, *,
+                        limit="20 mm", seeds=RECOVERY_SETTINGS["seeds"],
+                        popsize: int = RECOVERY_SETTINGS["popsize"],
+                        maxiter: int = RECOVERY_SETTINGS["maxiter"],
+                        polish_evals: int = RECOVERY_SETTINGS["polish_evals"]) -> list:
+    """Fit the model of the truth's own structure (wobbling masses) under the 20 mm limit.
+
+    Returns
+    -------
+    list of runimpact.fit.PlanarFitResult
+    """
+    free = wobbling_free(model, initial)
+    return [fit_condition(target, model, free, limit, initial, seed=s, popsize=popsize,
+                          maxiter=maxiter, polish_evals=polish_evals) for s in seeds]
+
+
+def _row(res: _fit.PlanarFitResult) -> dict:
+    out = res.as_dict()
+    out["elapsed"] = round(float(out["elapsed"]), 1)
+    return out
+
+
+def target_identity(target: _mt.StanceTarget) -> dict:
+    """What identifies a target in the stored fits: length, contact time, peaks and a checksum [SI]."""
+    return {"name": target.name, "n": target.n, "dt": target.dt, "contact_time": target.contact_time,
+            "peak_fz": float(_np.max(target.grf_z)), "peak_abs_fx": float(_np.max(_np.abs(target.grf_x))),
+            "sum_abs_f": float(_np.sum(_np.abs(target.grf_z)) + _np.sum(_np.abs(target.grf_x)))}
+
+
+def _same_identity(a: Mapping, b: Mapping) -> list:
+    bad = []
+    for k in ("n", "name"):
+        if a.get(k) != b.get(k):
+            bad.append(f"{k} {a.get(k)!r} vs {b.get(k)!r}")
+    for k in ("dt", "contact_time", "peak_fz", "peak_abs_fx", "sum_abs_f"):
+        x, y = a.get(k), b.get(k)
+        if not (isinstance(x, (int, float)) and isinstance(y, (int, float))
+                and abs(x - y) <= 1e-6 * max(1.0, abs(y))):
+            bad.append(f"{k} {x!r} vs {y!r}")
+    return bad
+
+
+def write_experiment_fits(path=None, design: StanceDesign | None = None) -> Path:
+    """Run every full fit of the designed experiment and store them (a few minutes on two cores).
+
+    Nine rigid fits (three limits x :data:`FIT_SETTINGS` seeds) and the
+    recovery fit(s) of the wobbling model (:data:`RECOVERY_SETTINGS`), with
+    the truth's identity, parameters, initial conditions and compressions.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    d = design or StanceDesign()
+    target, truth_res = truth_target(d)
+    model = truth_res.model
+    initial = truth_initial(d)
+    rigid = compression_experiment(target, model.rigid(), initial)
+    wob = recovery_experiment(target, model, initial)
+    out = {"note": "DESIGNED EXPERIMENT with known truth (not triple-jump data): "
+                   "runimpact.studies.pin_linked.write_experiment_fits()",
+           "target": target_identity(target),
+           "truth": {"params": {k: float(v) for k, v in model.params.items() if k != "g"},
+                     "initial": {"q0": initial["q0"], "com_velocity": list(initial["com_velocity"]),
+                                 "u0": {"angle": 0.0}},
+                     "compression": {c: float(h.compression.max()) for c, h in truth_res.contacts.items()},
+                     "horizontal": {c: float(_np.abs(h.s).max()) for c, h in truth_res.contacts.items()},
+                     "excursions": {w: float(h.excursion.max()) for w, h in truth_res.wobbling.items()}},
+           "settings": {"rigid": {k: (list(v) if isinstance(v, tuple) else v) for k, v in FIT_SETTINGS.items()},
+                        "recovery": {k: (list(v) if isinstance(v, tuple) else v)
+                                     for k, v in RECOVERY_SETTINGS.items()}},
+           "rigid": {lim: [_row(r) for r in rows] for lim, rows in rigid.items()},
+           "wobbling": [_row(r) for r in wob]}
+    p = Path(EXPERIMENT_FILE if path is None else path)
+    p.write_text(_json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    return p
+
+
+def experiment_fits(path=None, *, target: _mt.StanceTarget | None = None) -> dict:
+    """The stored fits of the designed experiment (:func:`write_experiment_fits`).
+
+    Parameters
+    ----------
+    path : path-like, optional
+        Default :data:`EXPERIMENT_FILE`.
+    target : runimpact.matching.StanceTarget, optional
+        If given, check that the fits are of this target.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no file (the message says how to make it).
+    ValueError
+        If the stored fits are of another target (the message names the differences).
+    """
+    p = Path(EXPERIMENT_FILE if path is None else path)
+    if not p.is_file():
+        raise FileNotFoundError(f"no stored fits of the designed experiment at {str(p)!r}: run "
+                                f"runimpact.studies.pin_linked.write_experiment_fits()")
+    stored = _json.loads(p.read_text(encoding="utf-8"))
+    if target is not None:
+        bad = _same_identity(target_identity(target), stored.get("target", {}))
+        if bad:
+            raise ValueError(f"the stored fits at {str(p)!r} are of another target: "
+                             f"{'; '.join(bad)} (given vs stored); regenerate them with "
+                             f"write_experiment_fits()")
+    return stored
+
+
+def best_row(rows) -> dict:
+    """The stored fit of lowest objective."""
+    return min(rows, key=lambda r: r["objective"])
+
+
+def evaluate_row(row: Mapping, target: _mt.StanceTarget, model: _pl.PlanarModel,
+                 initial: Mapping) -> dict:
+    """Re-evaluate a stored fit: Allen's objective of its parameters, now.
+
+    Returns
+    -------
+    dict
+        As :meth:`runimpact.fit.PlanarObjective.evaluate` for one run (floats).
+    """
+    free = {k: (*v, "log") if k in row["log"] else tuple(v) for k, v in row["free"].items()}
+    obj = _fit.PlanarObjective(model, target, free, limit=row["limit"], q0=initial.get("q0"),
+                               u0=initial.get("u0"), com_velocity=initial["com_velocity"],
+                               touchdown=initial.get("touchdown", True))
+    x = _np.array([[row["params"][k]] for k in obj.names])
+    ev = obj.evaluate(x)
+    return {k: (float(v[0]) if isinstance(v, _np.ndarray) else v) for k, v in ev.items()
+            if k not in ("sweep", "excursions")}
+
+
+def ordering_decision(rigid: Mapping[str, list]) -> dict:
+    """Decide ``akyy12.claim.ordering`` on stored rigid fits (rows of :func:`write_experiment_fits`).
+
+    The claim holds when (a) the best objective of each condition exceeds
+    the next one's by more than the margin, 20 mm > 40 mm > unrestricted
+    (margin: the largest spread of the objective over the seeds of a
+    condition, the search's reproducibility, and at least
+    :data:`ORDER_MARGIN`); (b) the best 20 mm fit hits its limit (a foot
+    displacement within :data:`LIMIT_HIT` of 20 mm); and (c) the best
+    unrestricted fit compresses the foot by more than 40 mm.
+
+    Returns
+    -------
+    dict
+        ``value`` (bool), ``best`` (condition -> objective [%]),
+        ``margin`` [%], ``ordered``, ``hits_limit``, ``needs_more_than_40mm``,
+        ``d_vertical`` / ``d_horizontal`` (condition -> [m]).
+    """
+    best = {c: best_row(rigid[c]) for c in CONDITIONS}
+    J = {c: best[c]["objective"] for c in CONDITIONS}
+    spread = max(max(r["objective"] for r in rigid[c]) - min(r["objective"] for r in rigid[c])
+                 for c in CONDITIONS)
+    margin = max(ORDER_MARGIN, spread)
+    ordered = J["20 mm"] > J["40 mm"] + margin and J["40 mm"] > J["unrestricted"] + margin
+    b20 = best["20 mm"]
+    hits = max(b20["d_vertical"], b20["d_horizontal"]) >= 0.020 - LIMIT_HIT
+    more = best["unrestricted"]["d_vertical"] > 0.040
+    return {"value": bool(ordered and hits and more), "best": J, "margin": margin, "ordered": ordered,
+            "hits_limit": hits, "needs_more_than_40mm": more,
+            "d_vertical": {c: best[c]["d_vertical"] for c in CONDITIONS},
+            "d_horizontal": {c: best[c]["d_horizontal"] for c in CONDITIONS}}
+
+
+def match_threshold() -> float:
+    """Allen et al.'s own scale of a match [%]: the largest phase score of the fits they say
+    "best match[ed] recorded forces" (the unrestricted rows of Table 1, :data:`TOTALS_ID`)."""
+    totals = list(published(TOTALS_ID))
+    return max(totals[CONDITIONS.index("unrestricted")::len(CONDITIONS)])
+
+
+def internal_loading_decision(rigid: Mapping[str, list], wobbling: list) -> dict:
+    """Decide ``akyy12.claim.internal_loading`` on the stored fits of the designed experiment.
+
+    The claim holds when the rigid pin-linked model cannot match the
+    truth's GRF with the realistic 20 mm limit (its best objective exceeds
+    :func:`match_threshold`, Allen et al.'s scale of a match) while the
+    model with the truth's internal compliance (its wobbling masses, fitted
+    under the same limit) can (objective at most the threshold).
+
+    Returns
+    -------
+    dict
+        ``value`` (bool), ``threshold`` [%], ``rigid_20mm``, ``compliant_20mm`` [%].
+    """
+    th = match_threshold()
+    r20 = best_row(rigid["20 mm"])["objective"]
+    wob = best_row(wobbling)["objective"]
+    return {"value": bool(r20 > th and wob <= th), "threshold": th, "rigid_20mm": r20,
+            "compliant_20mm": wob}
+
+
+def recovery_errors(params: Mapping, truth: Mapping) -> dict:
+    """Errors of a recovery fit against the truth, with :data:`RECOVERY_TOLERANCES`.
+
+    Parameters
+    ----------
+    params : mapping
+        Fitted free values [SI] (a stored row's ``params``).
+    truth : mapping
+        The stored ``truth`` record (``params``, ``initial``, ``compression``).
+
+    Returns
+    -------
+    dict
+        Name -> ``(error, tolerance, ok)``: velocities as absolute errors
+        [m/s, rad/s], coefficients and static forces as relative errors [-].
+    """
+    tp = truth["params"]
+    vx, vz = truth["initial"]["com_velocity"]
+    w = truth["initial"].get("u0", {}).get("angle", 0.0)
+    tol = RECOVERY_TOLERANCES
+    out = {}
+    for name, ref, t in (("com_velocity.x", vx, tol["velocity"]), ("com_velocity.z", vz, tol["velocity"]),
+                         ("u0.angle", w, tol["angular_velocity"])):
+        if name in params:
+            e = abs(params[name] - ref)
+            out[name] = (e, t, e <= t)
+    for name, v in params.items():
+        if name in tp and name[:2] in ("k3", "k7", "k8"):
+            e = abs(v / tp[name] - 1.0)
+            out[name] = (e, tol[name[:2]], e <= tol[name[:2]])
+    comp = truth["compression"]
+    for suffix, points in (("h", ("heel",)), ("f", ("ball", "toe"))):
+        if f"k1{suffix}" in params and f"k2{suffix}" in params:
+            dmax = max(comp[c] for c in points)
+
+            def force(k1, k2):
+                return k1 * dmax + k2 * dmax ** 2
+
+            e = abs(force(params[f"k1{suffix}"], params[f"k2{suffix}"])
+                    / force(tp[f"k1{suffix}"], tp[f"k2{suffix}"]) - 1.0)
+            out[f"static_force_{suffix}"] = (e, tol["static_force"], e <= tol["static_force"])
+    return out
+
+
+def reduced_check(target: _mt.StanceTarget | None = None, model: _pl.PlanarModel | None = None,
+                  initial: Mapping | None = None, *, stored: Mapping | None = None,
+                  limit: str = "unrestricted", settings: Mapping | None = None) -> dict:
+    """Re-run a reduced rigid fit and compare it with the stored full fit of the same limit.
+
+    The book runs this instead of the full fits (about 5 s).  It passes when
+    the reduced fit's objective is at most 1.3 times the stored best (the
+    convention of the validation chapter's stored fits) and its largest
+    vertical foot compression within 3 mm of the stored best's.
+
+    Parameters
+    ----------
+    target, model, initial : optional
+        Default the designed truth, its rigid model and its initial conditions.
+    stored : mapping, optional
+        Default :func:`experiment_fits` (checked against ``target``).
+    limit : str
+    settings : mapping, optional
+        Default :data:`REDUCED_SETTINGS`.
+
+    Returns
+    -------
+    dict
+        ``fit`` (PlanarFitResult), ``stored`` (best stored row), ``ok``,
+        ``objective_ratio``, ``compression_difference`` [m].
+    """
+    if target is None:
+        target, res = truth_target()
+        model = res.model.rigid() if model is None else model
+    if initial is None:
+        initial = truth_initial()
+    if model is None:
+        model = truth_model().rigid()
+    stored = experiment_fits(target=target) if stored is None else stored
+    s = dict(REDUCED_SETTINGS if settings is None else settings)
+    res = fit_condition(target, model, rigid_free(initial), limit, initial, seed=s.get("seed", 0),
+                        popsize=s["popsize"], maxiter=s["maxiter"])
+    best = best_row(stored["rigid"][limit])
+    ratio = res.objective / best["objective"]
+    dd = res.d_vertical - best["d_vertical"]
+    return {"fit": res, "stored": best, "objective_ratio": ratio, "compression_difference": dd,
+            "ok": bool(ratio <= 1.3 and abs(dd) <= 0.003)}
+
+
+def _fmt_mm(x) -> str:
+    return f"{1e3 * x:.1f} mm"
+
+
+@reproduces(ORDERING_ID, INTERNAL_LOADING_ID, chapter="pin-linked")
+def designed_experiment() -> Mapping[str, Outcome]:
+    """Decide Allen et al.'s two claims on the designed experiment (stored fits, re-evaluated).
+
+    The stored full fits (:data:`EXPERIMENT_FILE`) are checked against the
+    truth computed now (same target) and their best parameters re-evaluated
+    (same objective); then :func:`ordering_decision` and
+    :func:`internal_loading_decision` decide.
+
+    Returns
+    -------
+    dict
+        Both target ids -> :class:`~runimpact.book.scorecard.Outcome` (bool).
+
+    Raises
+    ------
+    FileNotFoundError, ValueError
+        If the stored fits are missing or of another target.
+    RuntimeError
+        If a stored fit no longer gives its stored objective.
+    """
+    target, truth_res = truth_target()
+    stored = experiment_fits(target=target)
+    model = truth_res.model
+    initial = truth_initial()
+    rigid = model.rigid()
+    for label, rows, mdl in [*((f"rigid {c}", stored["rigid"][c], rigid) for c in CONDITIONS),
+                             ("wobbling", stored["wobbling"], model)]:
+        row = best_row(rows)
+        now = evaluate_row(row, target, mdl, initial)["objective"]
+        if abs(now - row["objective"]) > 1e-6 * max(1.0, row["objective"]):
+            raise RuntimeError(f"the stored {label} fit gives {now:.6g} % now, {row['objective']:.6g} % "
+                               f"stored: regenerate the stored fits (write_experiment_fits)")
+    o = ordering_decision(stored["rigid"])
+    il = internal_loading_decision(stored["rigid"], stored["wobbling"])
+    tr = stored["truth"]
+    head = ("DESIGNED EXPERIMENT with known truth, not triple-jump data: a planar running stance "
+            "(de Leva body, 72.6 kg; designed hip/knee/ankle angles; Allen wobbling masses in trunk, "
+            "thigh and shank; Allen foot laws compressing at most "
+            f"{_fmt_mm(max(tr['compression'].values()))} vertically, "
+            f"{_fmt_mm(max(tr['horizontal'].values()))} horizontally); its simulated GRF on a 1 ms grid "
+            "is the target; the RIGID pin-linked model (wobbling masses fixed to their segments) is "
+            "fitted with Allen et al.'s score + foot penalty (differential evolution, "
+            f"{len(FIT_SETTINGS['seeds'])} seeds per limit). ")
+    bests = ", ".join(f"{c} {o['best'][c]:.2f} % (vertical {_fmt_mm(o['d_vertical'][c])}, "
+                      f"horizontal {_fmt_mm(o['d_horizontal'][c])})" for c in CONDITIONS)
+    note_o = (head + f"Best objective and foot displacement per limit: {bests}. Test: (a) 20 mm > 40 mm > "
+              f"unrestricted by more than {o['margin']:.2f} points (the seeds' largest spread, at least "
+              f"{ORDER_MARGIN}): {o['ordered']}; (b) the 20 mm fit hits its limit (within "
+              f"{_fmt_mm(LIMIT_HIT)}): {o['hits_limit']}; (c) the unrestricted fit compresses the foot "
+              f"by more than 40 mm: {o['needs_more_than_40mm']}. The claim holds only if all three do.")
+    above = "above" if il["rigid_20mm"] > il["threshold"] else "not above"
+    note_il = (head + f"Test: the claim holds if the rigid model's best objective under the 20 mm "
+               f"limit lies above Allen et al.'s own scale of a match, {il['threshold']:.1f} % (the "
+               f"largest score of their 'best match' fits, Table 1 unrestricted), and the model with "
+               f"the truth's internal compliance (its wobbling masses, fitted under the same limit) "
+               f"does not. Rigid: {il['rigid_20mm']:.2f} % ({above}); with the internal compliance: "
+               f"{il['compliant_20mm']:.2f} %.")
+    d_max = max(o["d_vertical"].values())
+    if d_max < 0.020 and not o["ordered"]:
+        note_o += (f" Here the rigid model compresses its foot by at most {_fmt_mm(d_max)} under "
+                   f"every limit (the truth's foot: {_fmt_mm(max(tr['compression'].values()))}): the "
+                   f"compliance it lacks shows as a residual of about {o['best']['unrestricted']:.1f} "
+                   f"% at any limit, not as a need for more foot compression.")
+    return {ORDERING_ID: Outcome(o["value"], note_o), INTERNAL_LOADING_ID: Outcome(il["value"], note_il)}
+
+
+__all__ += ["ORDERING_ID", "INTERNAL_LOADING_ID", "EXPERIMENT_FILE", "StanceDesign",
+            "DESIGN_CORRECTIONS", "designed_body", "designed_grf", "designed_motion", "truth_model",
+            "truth_initial", "stance_target", "truth_target", "refine_design", "FOOT_BOUNDS",
+            "WOBBLING_BOUNDS", "VELOCITY_SPREAD", "FIT_SETTINGS", "RECOVERY_SETTINGS",
+            "REDUCED_SETTINGS", "RECOVERY_TOLERANCES", "LIMIT_HIT", "ORDER_MARGIN", "foot_free",
+            "velocity_free", "rigid_free", "wobbling_free", "fit_condition", "compression_experiment",
+            "recovery_experiment", "target_identity", "write_experiment_fits", "experiment_fits",
+            "best_row", "evaluate_row", "ordering_decision", "match_threshold",
+            "internal_loading_decision", "recovery_errors", "reduced_check", "designed_experiment"]
