@@ -23,6 +23,10 @@ parts:
     numbered: true
     chapters:
       - file: book/shoes
+  - caption: Segmented models
+    numbered: true
+    chapters:
+      - file: book/pin-linked
   - caption: Back matter
     chapters:
       - file: book/references
