@@ -741,6 +741,26 @@ class GRFObjective:
 # ---------------------------------------------------------------------------
 
 
+def _parameter_lines(res) -> list[str]:
+    """A fit summary's lines of parameters, bounds reached and message.
+
+    ``res`` has ``params``, ``free`` (name -> (low, high)), ``at_bound``,
+    ``bound_sides``, ``bound_report()``, ``message`` and optionally ``log``
+    (names searched in log space).
+    """
+    lines = []
+    log = getattr(res, "log", ())
+    for k, v in res.params.items():
+        lo, hi = res.free.get(k, (math.nan, math.nan))[:2]
+        mark = f"  <- at its {res.bound_sides.get(k, '')} bound" if k in res.at_bound else ""
+        lines.append(f"  {k} = {v:.6g}  [{lo:.4g}, {hi:.4g}]{' log' if k in log else ''}{mark}")
+    if res.at_bound:
+        lines.append(f"AT A BOUND: {res.bound_report()} (the bound, not the data, may set "
+                     f"{'its' if len(res.at_bound) == 1 else 'their'} value)")
+    lines.append(f"message: {res.message}")
+    return lines
+
+
 @dataclass
 class FitResult:
     """Result of :func:`fit_grf`.
@@ -856,14 +876,7 @@ class FitResult:
         lines = [f"{head} ({self.method}, seed {self.seed}, {self.elapsed:.1f} s)",
                  f"cost {self.cost:.4g} N; RMS {self.rmse:.4g} N = {self.rmse_bw:.4g} BW; "
                  f"{self.nfev} simulations, {self.n_failed} failed"]
-        for k, v in self.params.items():
-            lo, hi = self.free.get(k, (math.nan, math.nan))
-            mark = f"  <- at its {self.bound_sides.get(k, '')} bound" if k in self.at_bound else ""
-            lines.append(f"  {k} = {v:.6g}  [{lo:.4g}, {hi:.4g}]{mark}")
-        if self.at_bound:
-            lines.append(f"AT A BOUND: {self.bound_report()} (the bound, not the data, may set "
-                         f"{'its' if len(self.at_bound) == 1 else 'their'} value)")
-        lines.append(f"message: {self.message}")
+        lines += _parameter_lines(self)
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -1748,14 +1761,7 @@ class PlanarFitResult:
                  f"largest foot displacement: vertical {1e3 * self.d_vertical:.1f} mm, horizontal "
                  f"{1e3 * self.d_horizontal:.1f} mm; contact {1e3 * self.contact_time:.1f} ms",
                  f"{self.nfev} simulations, {self.n_failed} failed"]
-        for k, v in self.params.items():
-            lo, hi = self.free[k]
-            mark = f"  <- at its {self.bound_sides.get(k, '')} bound" if k in self.at_bound else ""
-            lines.append(f"  {k} = {v:.6g}  [{lo:.4g}, {hi:.4g}]{' log' if k in self.log else ''}{mark}")
-        if self.at_bound:
-            lines.append(f"AT A BOUND: {self.bound_report()} (the bound, not the data, may set "
-                         f"{'its' if len(self.at_bound) == 1 else 'their'} value)")
-        lines.append(f"message: {self.message}")
+        lines += _parameter_lines(self)
         return "\n".join(lines)
 
     def __str__(self) -> str:

@@ -40,7 +40,7 @@ import numba
 import numpy as np
 from numba import types
 
-__all__ = ["dopri5", "evaluate", "sweep_kernel", "STATUS_MESSAGES", "MAX_EVENTS",
+__all__ = ["dopri5", "evaluate", "sweep_kernel", "STATUS_MESSAGES", "RunStatus", "MAX_EVENTS",
            "PEAK_RESOLUTION", "RHS_SIGNATURE", "GRF_SIGNATURE", "OUTPUTS_SIGNATURE"]
 
 # The generated functions are compiled with these signatures and passed to
@@ -74,6 +74,25 @@ STATUS_MESSAGES = {
 
 #: Largest memory the output of one run may take [bytes] (status ``-6`` beyond).
 MAX_OUTPUT_BYTES = 2 * 1024 ** 3
+
+class RunStatus:
+    """Per-run status of a sweep: what :attr:`status` (an int array) means."""
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Boolean mask of the runs that did not fail."""
+        return self.status >= 0
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Indices of the failed runs."""
+        return np.flatnonzero(self.status < 0)
+
+    @property
+    def messages(self) -> list[str]:
+        """The status message of every run."""
+        return [STATUS_MESSAGES.get(int(s), f"unknown status {int(s)}") for s in self.status]
+
 
 #: Take-off times kept per run (later ones are dropped, and the last kept is NaN-marked).
 MAX_EVENTS = 256

@@ -121,7 +121,7 @@ from sympy.physics import mechanics as me
 from . import codegen, integrate
 from .constants import G
 from .contact import AllenHorizontalContact, ContactLaw, smooth_coulomb
-from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES
+from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES, RunStatus
 from .models import Parameter
 
 __all__ = [
@@ -2162,7 +2162,7 @@ def _place(model: "PlanarModel", c, Y, P, touchdown: bool, velocity) -> None:
 
 
 @dataclass
-class PlanarSweepResult:
+class PlanarSweepResult(RunStatus):
     """Results of many runs of one planar model on a common time grid (SI units).
 
     Attributes
@@ -2214,21 +2214,6 @@ class PlanarSweepResult:
 
     def __len__(self):
         return int(self.status.shape[0])
-
-    @property
-    def ok(self) -> np.ndarray:
-        """Boolean mask of the runs that did not fail."""
-        return self.status >= 0
-
-    @property
-    def failed(self) -> np.ndarray:
-        """Indices of the failed runs."""
-        return np.flatnonzero(self.status < 0)
-
-    @property
-    def messages(self) -> list[str]:
-        """The status message of every run."""
-        return [STATUS_MESSAGES.get(int(s), f"unknown status {int(s)}") for s in self.status]
 
     @property
     def grf_z(self) -> np.ndarray:

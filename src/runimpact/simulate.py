@@ -38,7 +38,7 @@ import numpy as np
 
 from .codegen import compile_system
 from .constants import G
-from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES
+from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES, RunStatus
 
 __all__ = ["SimulationError", "SimulationResult", "SweepResult", "PhysicsWarning", "simulate",
            "sweep", "compiled", "MIN_RTOL", "MIN_ATOL", "MAX_RTOL", "MAX_ATOL", "SWEEP_MEMORY_LIMIT"]
@@ -351,7 +351,7 @@ def _ground_compression(model, y):
 
 
 @dataclass
-class SweepResult:
+class SweepResult(RunStatus):
     """Results of many simulations of one model on a common time grid.
 
     Attributes
@@ -391,21 +391,6 @@ class SweepResult:
 
     def __len__(self):
         return self.grf.shape[0]
-
-    @property
-    def ok(self) -> np.ndarray:
-        """Boolean mask of the runs that did not fail."""
-        return self.status >= 0
-
-    @property
-    def failed(self) -> np.ndarray:
-        """Indices of the failed runs."""
-        return np.flatnonzero(self.status < 0)
-
-    @property
-    def messages(self) -> list[str]:
-        """The status message of every run."""
-        return [STATUS_MESSAGES.get(int(s), f"unknown status {int(s)}") for s in self.status]
 
     def curve(self, i):
         """``(t, grf)`` of run ``i`` without padding (a failed run's rows before it failed)."""
