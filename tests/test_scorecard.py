@@ -148,10 +148,12 @@ def test_cli_ids_and_targets(tmp_path, capsys):
                  "--ids", "mh09.shoe.slopes,akyy12.objective"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert [d["id"] for d in data] == ["mh09.shoe.slopes", "akyy12.objective"]
-    assert {d["status"] for d in data} == {"not-yet"}
+    # akyy12.objective is computed on a real runner, not the triple jump: "differs" by construction
+    assert [d["status"] for d in data] == ["not-yet", "differs"]
     assert main(["scorecard", "--targets", str(path)]) == 0
     out = capsys.readouterr().out
-    assert "akyy12.claim.ordering" in out and "not-yet: 3" in out and "claim-fails: 2" in out
+    assert "akyy12.claim.ordering" in out and "not-yet: 1" in out and "claim-fails: 2" in out
+    assert "differs: 2" in out
     assert main(["scorecard", "--targets", str(path), "--ids", "no.such.id"]) == 2
     assert main(["scorecard", "--targets", str(tmp_path / "missing.csv")]) == 2
 

@@ -156,10 +156,11 @@ def test_scorecard_row():
     assert "tolerance ±0.05" in e.note and "unique in every row" in e.note
     assert "all within the printed precision" in e.note
     assert scorecard.REGISTRY[pl.TOTALS_ID].name.endswith("pin_linked.table1_arithmetic")
-    # The means' target needs the recorded triple jump: not computed by this study.
-    assert pl.OBJECTIVE_ID not in scorecard.REGISTRY
-    (obj,) = scorecard.compute([pl.OBJECTIVE_ID])
-    assert obj.status == "not-yet"
+    # The means' target needs the recorded triple jump: not computed by the Table 1 study; the
+    # runner study computes it on a running stance and marks it "differs"
+    # (tests/test_study_pin_linked_runner.py).
+    assert scorecard.REGISTRY[pl.OBJECTIVE_ID].name.endswith("pin_linked.runner_study")
+    assert scorecard.REGISTRY[pl.TOTALS_ID] is not scorecard.REGISTRY[pl.OBJECTIVE_ID]
 
 
 def test_tolerance_is_printed_precision(table):

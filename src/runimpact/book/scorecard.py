@@ -405,6 +405,9 @@ class Outcome:
     status : str or None
         Only for targets whose published value is not a number (``computed``,
         ``curve``): the status decided by the study's own explicit test.
+        For a number, only ``"differs"``: the study says its value is not
+        like for like (e.g. another movement than the paper's), so it is
+        never ``reproduced`` whatever the tolerance rule says.
     """
 
     value: Any
@@ -625,8 +628,9 @@ def judge(target: Target, outcome: Outcome) -> tuple[str, Any, str]:
                              f"number; the study must decide the status ({STATUSES})")
         reproduced = value if isinstance(value, (bool, str)) or value is None else _plain(value)
         return outcome.status, reproduced, outcome.note
-    if outcome.status is not None:
-        raise ValueError(f"{target.id}: status is decided by the tolerance rule, not by the study")
+    if outcome.status not in (None, "differs"):
+        raise ValueError(f"{target.id}: status is decided by the tolerance rule, not by the study "
+                         f"(a study may only mark a value 'differs': not like for like)")
     rtol = DEFAULT_RTOL if outcome.rtol is None else float(outcome.rtol)
     texts = _published_texts(target)
     pub = [published] if isinstance(published, float) else list(published)
@@ -642,7 +646,7 @@ def judge(target: Target, outcome: Outcome) -> tuple[str, Any, str]:
     if target.kind == "range":
         overlap = rep[0] <= pub[1] and pub[0] <= rep[1]
         compared += "; the ranges " + ("overlap" if overlap else "do not overlap")
-    status = "reproduced" if ok else "differs"
+    status = "reproduced" if ok and outcome.status is None else "differs"
     note = f"{compared}. {outcome.note}".strip() if outcome.note else compared + "."
     reproduced = rep[0] if isinstance(published, float) else rep
     return status, reproduced, note

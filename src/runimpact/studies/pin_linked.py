@@ -1233,12 +1233,12 @@ def velocity_free(initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
             "u0.angle": (w - spread[2], w + spread[2])}
 
 
-def rigid_free(initial: Mapping) -> dict:
+def rigid_free(initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
     """Free set of the rigid fits: 10 foot coefficients and 3 touchdown velocities."""
-    return {**foot_free(), **velocity_free(initial)}
+    return {**foot_free(), **velocity_free(initial, spread)}
 
 
-def wobbling_free(model: _pl.PlanarModel, initial: Mapping) -> dict:
+def wobbling_free(model: _pl.PlanarModel, initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
     """Free set of the recovery fit: vertical foot laws, every coupling, touchdown velocities.
 
     The horizontal foot coefficients stay at the model's values (the recovery
@@ -1254,7 +1254,7 @@ def wobbling_free(model: _pl.PlanarModel, initial: Mapping) -> dict:
         k7_hi, k8_hi = _pl.AllenCoupling.coefficients(w.mass, f1, z1, amp)
         free[w.coupling.k7] = (k7_lo, k7_hi, "log")
         free[w.coupling.k8] = (k8_lo, k8_hi, "log")
-    return {**free, **velocity_free(initial)}
+    return {**free, **velocity_free(initial, spread)}
 
 
 def fit_condition(target: _mt.StanceTarget, model: _pl.PlanarModel, free: Mapping, limit,
@@ -1285,15 +1285,18 @@ def compression_experiment(target: _mt.StanceTarget, model: _pl.PlanarModel, ini
                            limits=CONDITIONS, seeds=FIT_SETTINGS["seeds"],
                            popsize: int = FIT_SETTINGS["popsize"],
                            maxiter: int = FIT_SETTINGS["maxiter"],
-                           polish_evals: int = FIT_SETTINGS["polish_evals"]) -> dict:
+                           polish_evals: int = FIT_SETTINGS["polish_evals"],
+                           spread=VELOCITY_SPREAD) -> dict:
     """Fit a (rigid) model to a target under each foot-compression limit, with several seeds.
+
+    ``spread``: half-widths of the touchdown velocity ranges (:func:`velocity_free`).
 
     Returns
     -------
     dict
         Limit -> list of :class:`runimpact.fit.PlanarFitResult` (one per seed).
     """
-    free = rigid_free(initial)
+    free = rigid_free(initial, spread)
     return {lim: [fit_condition(target, model, free, lim, initial, seed=s, popsize=popsize,
                                 maxiter=maxiter, polish_evals=polish_evals) for s in seeds]
             for lim in limits}
@@ -1661,3 +1664,706 @@ __all__ += ["ORDERING_ID", "INTERNAL_LOADING_ID", "EXPERIMENT_FILE", "StanceDesi
             "recovery_experiment", "target_identity", "write_experiment_fits", "experiment_fits",
             "best_row", "evaluate_row", "ordering_decision", "match_threshold",
             "internal_loading_decision", "recovery_errors", "reduced_check", "designed_experiment"]
+
+
+# ---------------------------------------------------------------------------
+# the study on a real runner (a running stance, not the triple jump)
+# ---------------------------------------------------------------------------
+#
+# The same structure as :func:`designed_body` -- HAT, thigh, shank, foot,
+# angle-driven hip, knee and ankle, wobbling masses in HAT, thigh and shank,
+# Allen foot laws at heel, ball and toe -- built for a measured runner
+# (:func:`load_runner`): segment lengths from the static calibration, de Leva
+# inertias scaled to the runner's mass, the stance leg's joint angles of each
+# stance as drives (:func:`runimpact.kinematics.stance_kinematics`), and the
+# measured GRF of the same stance as the target.  The fits reuse
+# :func:`compression_experiment` and :func:`recovery_experiment`'s free sets.
+#
+# Choices, stated once:
+#
+# - the HAT moves with the pelvis (the RBDS marker set has no trunk or arm
+#   markers: :mod:`runimpact.kinematics`); its mass is head, trunk, arms and
+#   the swing leg lumped at the designed heights (:class:`StanceDesign`);
+#   its origin is the stance hip (the midpoint of the hips lies a few mm
+#   from it in the sagittal plane);
+# - the HAT angle is FREE (the base's angle coordinate, as in the designed
+#   body and in Allen et al., whose trunk angle is a degree of freedom and
+#   an independent check): it starts at the measured HAT angle and rate,
+#   the rate being fitted within :data:`VELOCITY_SPREAD`; the measured HAT
+#   angle is the target's ``trunk_angle`` (check only, not in the score);
+# - the touchdown COM velocity is the pelvis velocity in the belt frame at
+#   touchdown (fitted within :data:`VELOCITY_SPREAD`);
+# - foot contact points: the sole lies at the standing ankle height below
+#   the ankle; heel under the heel marker, ball under the MTP line, toe at
+#   de Leva's foot length ahead of the heel (no toe marker);
+# - target: horizontal (anterior) and vertical GRF, both low-pass filtered
+#   as :func:`runimpact.data.stances` filters the vertical force (zero-lag
+#   Butterworth, 50 Hz, order 4), interpolated on a 1 ms grid from the
+#   force-plate touchdown (Allen et al.'s force plate: 1 ms);
+# - training and held-out stances: the first stances of one foot
+#   (:data:`RUNNER_SPLIT`); a held-out stance is simulated with the
+#   coefficients of the best training fit and its OWN measured drives and
+#   touchdown velocities (nothing fitted to it).
+
+#: Scorecard target: Table 2's unrestricted vertical compressions.
+COMPRESSION_ID = "akyy12.compression"
+#: The stored full fits of the runner study, next to this module.
+RUNNER_FILE = Path(__file__).with_name("pin_linked_runner_fits.json")
+#: The chapter's runner (subject, speed [m/s]) and stance foot.
+RUNNER = {"subject": "RBDS008", "speed": 3.5, "side": "R"}
+#: (``RUNNER`` is the chapter's choice of runner, passed explicitly where a
+#: function is called without one; :func:`load_runner` itself has no default.)
+#: Indices among the stances of the chosen foot: fitted (three, in place of
+#: Allen's hop, step and jump) and held out.
+RUNNER_SPLIT = {"training": (0, 1, 2), "held_out": (3, 4, 5, 6, 7)}
+#: Settings of the stored runner fits (one seed: the fits are per stance).
+RUNNER_SETTINGS = {"rigid": {"popsize": 8, "maxiter": 120, "seeds": (0,), "polish_evals": 2000},
+                   "wobbling": {"popsize": 6, "maxiter": 80, "seeds": (0,), "polish_evals": 1500}}
+#: Half-widths of the runner's touchdown velocity ranges around the measured
+#: values (:data:`VELOCITY_SPREAD`'s meaning): forward and vertical COM
+#: velocity [m/s], HAT angular velocity [rad/s] -- wider than the designed
+#: experiment's: the pelvis stands in for the COM and for the HAT.
+RUNNER_VELOCITY_SPREAD = (0.3, 0.3, 2.0)
+#: Settings of the held-out fits of the touchdown velocities only (coefficients transferred).
+RUNNER_HELD_OUT_SETTINGS = {"popsize": 6, "maxiter": 40, "seed": 0, "polish_evals": 300}
+#: Reduced fit of the runner (CI): rigid, unrestricted, first training stance.
+RUNNER_REDUCED_SETTINGS = {"popsize": 4, "maxiter": 12, "seed": 0}
+#: Sampling interval of the runner's targets [s].
+RUNNER_DT = 1e-3
+
+
+@dataclass(frozen=True)
+class Runner:
+    """A measured runner: identity, calibration, forces and the stances of one foot.
+
+    Attributes
+    ----------
+    subject : str
+    speed : float
+        Treadmill speed [m/s].
+    mass, height : float
+        [kg], [m].
+    sex : str
+        ``"male"`` or ``"female"`` (de Leva's tables).
+    side : str
+        Stance foot modelled (``"R"`` or ``"L"``).
+    calibration : runimpact.kinematics.Calibration
+    forces : runimpact.data.ForceTrial
+    stances : list of runimpact.kinematics.StanceKinematics
+        The stances of ``side``, in the trial's order.
+    """
+
+    subject: str
+    speed: float
+    mass: float
+    height: float
+    sex: str
+    side: str
+    calibration: object
+    forces: object
+    stances: list
+
+    def identity(self) -> dict:
+        """What identifies the runner in the stored fits."""
+        return {"subject": self.subject, "speed": float(self.speed), "mass": float(self.mass),
+                "height": float(self.height), "sex": self.sex, "side": self.side,
+                "lengths": {k: round(float(v), 6) for k, v in self.calibration.lengths.items()}}
+
+
+def runner_from_trials(static, markers, forces, info, *, side: str = "R", max_gap: float | None = 0.05,
+                       steps=None) -> Runner:
+    """A :class:`Runner` from loaded trials.
+
+    Parameters
+    ----------
+    static, markers : runimpact.data.MarkerTrial
+        Static and running marker trials.
+    forces : runimpact.data.ForceTrial
+        The running trial's forces.
+    info : runimpact.data.Subject
+        Mass, height, sex.
+    side : {"R", "L"}
+    max_gap : float or None
+        Longest marker gap filled [s] (:func:`runimpact.kinematics.track`).
+    steps : sequence of runimpact.data.Step, optional
+        Default :func:`runimpact.data.stances` of ``forces``.
+    """
+    from .. import kinematics as _km
+    cal = _km.calibrate(static)
+    kin = _km.track(markers, cal, max_gap=max_gap)
+    with _warnings.catch_warnings():
+        _warnings.filterwarnings("ignore", message=".*leaves the record", category=RuntimeWarning)
+        st = _km.stance_kinematics(kin, forces, steps=steps, side=side)
+    sex = {"M": "male", "F": "female"}.get(str(info.sex).upper()[:1], "male")
+    return Runner(str(info.subject), float(forces.speed), float(info.mass), float(info.height), sex, side,
+                  cal, forces, st)
+
+
+def load_runner(subject: str, speed: float, *, side: str = "R",
+                path=None, max_gap: float | None = 0.05) -> Runner:
+    """Load a runner of the RBDS data set (:mod:`runimpact.data`) as a :class:`Runner`.
+
+    Raises
+    ------
+    runimpact.data.DataNotFoundError
+        If the data are not found.
+    """
+    from .. import data as _dt
+    return runner_from_trials(_dt.load_static(subject, path=path), _dt.load_markers(subject, speed, path=path),
+                              _dt.load_forces(subject, speed, path=path), _dt.subject_info(subject, path=path),
+                              side=side, max_gap=max_gap)
+
+
+def _runner_inertia(runner: Runner) -> tuple[_Body, dict]:
+    """De Leva segments of the runner (measured thigh and shank lengths) and the foot's points."""
+    d = StanceDesign(mass=runner.mass, stature=runner.height)
+    s, cal = runner.side, runner.calibration
+    length = {k: _an.mean_length(k, runner.sex, runner.height)
+              for k in ("head", "trunk", "upper_arm", "forearm", "hand", "foot")}
+    length["thigh"] = float(cal.lengths[f"thigh_{s}"])
+    length["shank"] = float(cal.lengths[f"shank_{s}"])
+    seg = {k: _an.segment_parameters(k, runner.mass, length[k], runner.sex) for k in length}
+    ht = _an.combine([(seg["head"], 0.0), (seg["trunk"], seg["head"].length)])
+    m_arms = 2.0 * sum(seg[k].mass for k in ("upper_arm", "forearm", "hand"))
+    m_swing = seg["thigh"].mass + seg["shank"].mass + seg["foot"].mass
+    z_ht = ht.length - ht.com
+    m_hat = ht.mass + m_arms + m_swing
+    z_hat = (ht.mass * z_ht + m_arms * d.arms_height + m_swing * d.swing_height) / m_hat
+    i_hat = (ht.inertia + ht.mass * (z_ht - z_hat) ** 2
+             + m_arms * (d.arms_radius ** 2 + (d.arms_height - z_hat) ** 2)
+             + m_swing * (d.swing_radius ** 2 + (d.swing_height - z_hat) ** 2))
+    pts = cal.planar_points()[f"foot_{s}"]
+    sole = -float(cal.centres[f"ankle_{s}"][1])       # the floor at Y = 0 in the static trial
+    heel_x, ball_x = pts["heel"][0], pts["mtp"][0]
+    foot_pts = {"heel": (heel_x, sole), "ball": (ball_x, sole), "toe": (heel_x + length["foot"], sole)}
+    foot_com = (heel_x + seg["foot"].com, 0.5 * sole)
+    body = _Body(seg["thigh"], seg["shank"], seg["foot"], ht, seg["trunk"].length, m_hat, z_hat, i_hat,
+                 z_ht, foot_com)
+    return body, foot_pts
+
+
+def runner_body(runner: Runner) -> _pl.PlanarModel:
+    """The runner's body with wobbling masses, drives held at zero (structure of :func:`designed_body`).
+
+    Segment lengths of thigh and shank from the static calibration, de Leva
+    (1996) inertias scaled to the runner's mass and stature, HAT lumped as
+    in :func:`designed_body` (arms and swing leg at designed heights); the
+    wobbling fractions, couplings and foot coefficients start at the
+    designed values (:class:`StanceDesign`), which the fits replace.
+    """
+    d = StanceDesign(mass=runner.mass, stature=runner.height)
+    b, foot_pts = _runner_inertia(runner)
+    f = d.wobbling_fraction
+    ht = b.head_trunk
+    m_w, i_w = f * ht.mass, f * ht.inertia
+    m_fix = b.m_hat - m_w
+    z_fix = (b.m_hat * b.z_hat - m_w * b.z_head_trunk) / m_fix
+    i_fix = b.i_hat - (i_w + m_w * (b.z_head_trunk - b.z_hat) ** 2) - m_fix * (z_fix - b.z_hat) ** 2
+    trunk = _pl.Segment("trunk", m_fix, i_fix, com=(0.0, z_fix),
+                        points={"proximal": (0.0, 0.0), "distal": (0.0, b.trunk_length)})
+
+    def leg(name, p):
+        return _pl.Segment(name, (1 - f) * p.mass, (1 - f) * p.inertia, com=(0.0, -p.com),
+                           points={"proximal": (0.0, 0.0), "distal": (0.0, -p.length)})
+
+    thigh, shank = leg("thigh", b.thigh), leg("shank", b.shank)
+    foot = _pl.Segment("foot", b.foot.mass, b.foot.inertia, com=b.foot_com, points=foot_pts)
+    zero = _pl.Spline.constant(0.0, 1.0)
+    joints = [_pl.Joint("hip", "trunk", "thigh", "origin", drive=zero),
+              _pl.Joint("knee", "thigh", "shank", "distal", drive=zero),
+              _pl.Joint("ankle", "shank", "foot", "distal", drive=zero)]
+    masses = {"trunk": (m_w, i_w, (0.0, b.z_head_trunk)),
+              "thigh": (f * b.thigh.mass, f * b.thigh.inertia, (0.0, -b.thigh.com)),
+              "shank": (f * b.shank.mass, f * b.shank.inertia, (0.0, -b.shank.com))}
+    wob, params = [], dict(d.foot)
+    for name, freq, zeta in d.couplings:
+        m, i, c = masses[name]
+        wob.append(_pl.WobblingMass(f"{name}_w", name, m, i, c,
+                                    _pl.AllenCoupling(f"k7_{name}", f"k8_{name}")))
+        params[f"k7_{name}"], params[f"k8_{name}"] = _pl.AllenCoupling.coefficients(
+            m, freq, zeta, d.coupling_amplitude)
+    fore = (_ct.AllenContact({"k1": "k1f", "k2": "k2f", "k3": "k3f"}),
+            _ct.AllenHorizontalContact({"k4": "k4f", "k5": "k5f", "k6": "k6f"}))
+    heel = (_ct.AllenContact({"k1": "k1h", "k2": "k2h", "k3": "k3h"}),
+            _ct.AllenHorizontalContact({"k4": "k4h", "k5": "k5h", "k6": "k6h"}))
+    contacts = [_pl.ContactPoint("foot", "heel", *heel), _pl.ContactPoint("foot", "ball", *fore),
+                _pl.ContactPoint("foot", "toe", *fore)]
+    return _pl.PlanarModel(f"runner-{runner.subject}", [trunk, thigh, shank, foot], joints, _pl.Base("trunk"),
+                           wob, contacts, params,
+                           title=f"{runner.subject} running stance at {runner.speed:g} m/s ({runner.side} foot)",
+                           citation="after Allen, King & Yeadon (2012); RBDS data (Fukuchi et al. 2017)")
+
+
+def _lowpassed_forces(forces):
+    from .. import data as _dt
+    fx = _dt.lowpass(_np.asarray(forces.fx, dtype=float), forces.fs, _dt.DEFAULT_CUTOFF, 4)
+    fz = _dt.lowpass(_np.asarray(forces.fy, dtype=float), forces.fs, _dt.DEFAULT_CUTOFF, 4)
+    return _np.asarray(forces.t, dtype=float), fx, fz
+
+
+def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *, _filtered=None):
+    """Stance ``k`` of the runner's foot: the driven model, the target and the initial conditions.
+
+    Returns
+    -------
+    model : runimpact.planar.PlanarModel
+        :func:`runner_body` (wobbling) driven by the stance's hip, knee and
+        ankle splines; ``model.rigid()`` is the pin-linked model.
+    target : runimpact.matching.StanceTarget
+        The stance's filtered GRF on a 1 ms grid, with the measured HAT angle.
+    initial : dict
+        ``q0`` (HAT angle), ``u0`` (HAT rate), ``com_velocity`` (pelvis, belt
+        frame), ``touchdown=True``.
+    """
+    st = runner.stances[k]
+    s = runner.side
+    body = runner_body(runner) if body is None else body
+    samples = st.drive_samples()
+    drives = {j: _pl.Spline(*samples[f"{j}_{s}"], name=f"{j}_{s}") for j in ("hip", "knee", "ankle")}
+    model = body.with_drives(**drives)
+    t, fx, fz = _lowpassed_forces(runner.forces) if _filtered is None else _filtered
+    n = int(_math.floor(st.contact_time / RUNNER_DT + 1e-9)) + 1
+    tk = RUNNER_DT * _np.arange(n)
+    from scipy.interpolate import make_interp_spline
+    hs = make_interp_spline(st.t, st.segment_angles["hat"], k=5)
+    target = _mt.StanceTarget(tk, _np.interp(st.t_on + tk, t, fx), _np.interp(st.t_on + tk, t, fz),
+                              trunk_angle=hs(tk), name=f"{runner.subject} {runner.speed:g} m/s stance "
+                                                      f"{st.index} ({s})")
+    pel = st.belt_frame()["pelvis"]
+    vx = float(make_interp_spline(st.t, pel[:, 0], k=5)(0.0, 1))
+    vz = float(make_interp_spline(st.t, pel[:, 1], k=5)(0.0, 1))
+    initial = {"q0": {"x": 0.0, "z": 1.0, "angle": float(hs(0.0))}, "u0": {"angle": float(hs(0.0, 1))},
+               "com_velocity": (vx, vz), "touchdown": True}
+    return model, target, initial
+
+
+def runner_stances(runner: Runner, indices) -> list:
+    """:func:`runner_stance` of several stances (one body, forces filtered once)."""
+    body = runner_body(runner)
+    filt = _lowpassed_forces(runner.forces)
+    return [runner_stance(runner, k, body, _filtered=filt) for k in indices]
+
+
+_HORIZONTAL = ("k4h", "k5h", "k4f", "k5f")
+_VELOCITIES = ("com_velocity.x", "com_velocity.z", "u0.angle")
+
+
+def _settings(s: Mapping) -> dict:
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in s.items()}
+
+
+def runner_stance_fits(model: _pl.PlanarModel, target: _mt.StanceTarget, initial: Mapping, *,
+                       limits=CONDITIONS, settings: Mapping | None = None) -> dict:
+    """The fits of one stance: the rigid model (:func:`compression_experiment`) and the wobbling model
+    under each limit.
+
+    The wobbling model's free set is :func:`wobbling_free` (vertical foot
+    laws, every coupling, touchdown velocities); its horizontal foot
+    coefficients are those of the best rigid fit under the same limit
+    (stored as the row's ``fixed``).
+
+    Returns
+    -------
+    dict
+        ``rigid``, ``wobbling``: limit -> list of stored rows (:func:`_row`).
+    """
+    s = RUNNER_SETTINGS if settings is None else settings
+    r, w = s["rigid"], s["wobbling"]
+    rigid = compression_experiment(target, model.rigid(), initial, limits=limits, seeds=r["seeds"],
+                                   popsize=r["popsize"], maxiter=r["maxiter"], polish_evals=r["polish_evals"],
+                                   spread=RUNNER_VELOCITY_SPREAD)
+    rows = {lim: [_row(x) for x in fits] for lim, fits in rigid.items()}
+    wob = {}
+    for lim in limits:
+        fixed = {k: best_row(rows[lim])["params"][k] for k in _HORIZONTAL}
+        m = model.with_params(**fixed)
+        free = wobbling_free(m, initial, RUNNER_VELOCITY_SPREAD)
+        wob[lim] = []
+        for seed in w["seeds"]:
+            row = _row(fit_condition(target, m, free, lim, initial, seed=seed, popsize=w["popsize"],
+                                     maxiter=w["maxiter"], polish_evals=w["polish_evals"]))
+            row["fixed"] = fixed
+            wob[lim].append(row)
+    return {"rigid": rows, "wobbling": wob}
+
+
+def _initial_record(initial: Mapping) -> dict:
+    return {"q0": dict(initial["q0"]), "u0": dict(initial.get("u0") or {}),
+            "com_velocity": [float(v) for v in initial["com_velocity"]]}
+
+
+def _fit_one(args):
+    runner, k, settings = args
+    model, target, initial = runner_stance(runner, k)
+    return k, target_identity(target), _initial_record(initial), runner_stance_fits(model, target, initial,
+                                                                                     settings=settings)
+
+
+def write_runner_fits(runner: Runner | None = None, path=None, *, split: Mapping | None = None,
+                      settings: Mapping | None = None, processes: int = 1) -> Path:
+    """Run the full fits of the runner study on the training stances and store them (minutes).
+
+    Per training stance (:data:`RUNNER_SPLIT`): the rigid model under each
+    limit, then the wobbling model under each limit
+    (:func:`runner_stance_fits`, :data:`RUNNER_SETTINGS`); stored with the
+    runner's identity (:meth:`Runner.identity`) and each stance's target
+    identity and measured initial conditions.
+
+    Parameters
+    ----------
+    runner : Runner, optional
+        Default :func:`load_runner` (:data:`RUNNER`).
+    path : path-like, optional
+        Default :data:`RUNNER_FILE`.
+    processes : int
+        Stances fitted in parallel.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    runner = load_runner(**RUNNER) if runner is None else runner  # the chapter's runner
+    split = dict(RUNNER_SPLIT if split is None else split)
+    settings = RUNNER_SETTINGS if settings is None else settings
+    jobs = [(runner, k, settings) for k in split["training"]]
+    if processes > 1:
+        import multiprocessing as _mp
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(processes, mp_context=_mp.get_context("spawn")) as ex:
+            done = list(ex.map(_fit_one, jobs))
+    else:
+        done = [_fit_one(j) for j in jobs]
+    out = {"note": "REAL RUNNER (a running stance on a treadmill, not triple-jump phases): "
+                   "runimpact.studies.pin_linked.write_runner_fits()",
+           "runner": runner.identity(),
+           "split": {k: list(v) for k, v in split.items()},
+           "settings": {k: _settings(v) for k, v in settings.items()},
+           "stances": [{"k": k, "index": int(runner.stances[k].index), "target": ident, "initial": ini,
+                        **fits} for k, ident, ini, fits in done]}
+    out["held_out"] = held_out_fits(runner, out)
+    out["settings"]["held_out"] = _settings(RUNNER_HELD_OUT_SETTINGS)
+    out["settings"]["velocity_spread"] = list(RUNNER_VELOCITY_SPREAD)
+    p = Path(RUNNER_FILE if path is None else path)
+    p.write_text(_json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    return p
+
+
+def runner_fits(path=None, *, runner: Runner | None = None) -> dict:
+    """The stored fits of the runner study (:func:`write_runner_fits`).
+
+    Parameters
+    ----------
+    path : path-like, optional
+        Default :data:`RUNNER_FILE`.
+    runner : Runner, optional
+        If given, check that the fits are of this runner and of its stances' targets.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no file.
+    ValueError
+        If the stored fits are of another runner or another stance.
+    """
+    p = Path(RUNNER_FILE if path is None else path)
+    if not p.is_file():
+        raise FileNotFoundError(f"no stored fits of the runner study at {str(p)!r}: run "
+                                f"runimpact.studies.pin_linked.write_runner_fits()")
+    stored = _json.loads(p.read_text(encoding="utf-8"))
+    if runner is not None:
+        ident = runner.identity()
+        bad = [f"{k} {ident[k]!r} vs {stored['runner'].get(k)!r}" for k in ident
+               if ident[k] != stored["runner"].get(k)]
+        body = runner_body(runner)
+        filt = _lowpassed_forces(runner.forces)
+        for st in stored["stances"]:
+            _, target, _ = runner_stance(runner, st["k"], body, _filtered=filt)
+            bad += [f"stance {st['k']}: {b}" for b in _same_identity(target_identity(target), st["target"])]
+        if bad:
+            raise ValueError(f"the stored fits at {str(p)!r} are of another runner or stance: "
+                             f"{'; '.join(bad)} (given vs stored); regenerate them with write_runner_fits()")
+    return stored
+
+
+def evaluate_params(params: Mapping, target: _mt.StanceTarget, model: _pl.PlanarModel, initial: Mapping,
+                    limit) -> dict:
+    """Allen's objective of a model with given coefficients and the stance's own initial conditions.
+
+    ``params`` keys that are touchdown velocities (``com_velocity.x`` ...)
+    are ignored: the velocities are ``initial``'s (measured).  Nothing is fitted.
+
+    Returns
+    -------
+    dict
+        As :func:`evaluate_row` (objective, score, fx ... mz [%], d_vertical, d_horizontal [m], ...).
+    """
+    coef = {k: float(v) for k, v in params.items() if k not in _VELOCITIES}
+    m = model.with_params(**coef)
+    name = next(iter(coef))
+    v = coef[name]
+    free = {name: (0.5 * v, 2.0 * v)}
+    obj = _fit.PlanarObjective(m, target, free, limit=limit, q0=initial.get("q0"), u0=initial.get("u0"),
+                               com_velocity=initial["com_velocity"], touchdown=initial.get("touchdown", True))
+    ev = obj.evaluate(_np.array([[v]]))
+    return {k: (float(x[0]) if isinstance(x, _np.ndarray) else x) for k, x in ev.items()
+            if k not in ("sweep", "excursions")}
+
+
+def _transfer(stored: Mapping, kind: str, limit: str) -> tuple[dict, int]:
+    """Coefficients of the best training fit of ``kind`` under ``limit`` and its stance."""
+    best = min(((best_row(st[kind][limit]), st["k"]) for st in stored["stances"]),
+               key=lambda x: x[0]["objective"])
+    row, k = best
+    return {**row.get("fixed", {}), **{n: v for n, v in row["params"].items() if n not in _VELOCITIES}}, k
+
+
+def held_out_evaluation(runner: Runner, stored: Mapping, *, held_out=None) -> dict:
+    """Simulate the held-out stances with the best training coefficients (no fit).
+
+    For each model (rigid, wobbling) and limit, the coefficients of the best
+    training fit (:func:`_transfer`) are used on each held-out stance with
+    its own drives and its own measured touchdown velocities.
+
+    Returns
+    -------
+    dict
+        ``kind -> limit -> list`` of dicts (``k``, ``index``, the evaluation of :func:`evaluate_params`),
+        and ``source``: ``kind -> limit ->`` training stance of the coefficients.
+    """
+    held = list(stored["split"]["held_out"] if held_out is None else held_out)
+    held = [k for k in held if k < len(runner.stances)]
+    cases = runner_stances(runner, held)
+    out = {"rigid": {}, "wobbling": {}, "source": {"rigid": {}, "wobbling": {}}}
+    for kind in ("rigid", "wobbling"):
+        for lim in CONDITIONS:
+            params, src = _transfer(stored, kind, lim)
+            out["source"][kind][lim] = src
+            rows = []
+            for k, (model, target, initial) in zip(held, cases):
+                mdl = model.rigid() if kind == "rigid" else model
+                rows.append({"k": k, "index": int(runner.stances[k].index),
+                             **evaluate_params(params, target, mdl, initial, lim)})
+            out[kind][lim] = rows
+    return out
+
+
+def held_out_fits(runner: Runner, stored: Mapping, *, held_out=None, settings: Mapping | None = None) -> dict:
+    """Held-out stances with the best training coefficients, fitting only their touchdown velocities.
+
+    As :func:`held_out_evaluation`, but the three touchdown velocities of
+    each held-out stance are fitted (within :data:`RUNNER_VELOCITY_SPREAD`
+    of the measured ones, :data:`RUNNER_HELD_OUT_SETTINGS`): the foot laws
+    and couplings are transferred, the initial conditions (which the
+    markers give only roughly) are not.
+
+    Returns
+    -------
+    dict
+        ``kind -> limit -> list`` of stored rows (with ``k``, ``index``, ``fixed``: the transferred
+        coefficients), and ``source``.
+    """
+    held = list(stored["split"]["held_out"] if held_out is None else held_out)
+    held = [k for k in held if k < len(runner.stances)]
+    s = dict(RUNNER_HELD_OUT_SETTINGS if settings is None else settings)
+    cases = runner_stances(runner, held)
+    out = {"rigid": {}, "wobbling": {}, "source": {"rigid": {}, "wobbling": {}}}
+    for kind in ("rigid", "wobbling"):
+        for lim in CONDITIONS:
+            params, src = _transfer(stored, kind, lim)
+            out["source"][kind][lim] = src
+            rows = []
+            for k, (model, target, initial) in zip(held, cases):
+                mdl = (model.rigid() if kind == "rigid" else model).with_params(**params)
+                with _warnings.catch_warnings():
+                    _warnings.simplefilter("ignore", _fit.FitBoundWarning)
+                    res = fit_condition(target, mdl, velocity_free(initial, RUNNER_VELOCITY_SPREAD), lim,
+                                        initial, seed=s["seed"], popsize=s["popsize"], maxiter=s["maxiter"],
+                                        polish_evals=s["polish_evals"])
+                rows.append({"k": k, "index": int(runner.stances[k].index), **_row(res), "fixed": params})
+            out[kind][lim] = rows
+    return out
+
+
+def runner_tables(stored: Mapping, held: Mapping | None = None) -> dict:
+    """Tables like Allen et al.'s Tables 1 and 2, from stored fits (and held-out evaluations).
+
+    Returns
+    -------
+    dict
+        ``table1``: rows ``(model, set, stance, limit, fx, fz, tx, tz, mx, mz, total, objective)``
+        [%]; ``table2``: rows ``(model, set, stance, limit, vertical, horizontal)`` [mm];
+        ``coefficients``: rows ``(model, stance, limit, name -> value)`` [SI].
+    """
+    t1, t2, co = [], [], []
+    for st in stored["stances"]:
+        for kind in ("rigid", "wobbling"):
+            for lim in CONDITIONS:
+                r = best_row(st[kind][lim])
+                c = r["components"]
+                t1.append((kind, "training", st["index"], lim, *(c[x] for x in COMPONENTS), r["score"],
+                           r["objective"]))
+                t2.append((kind, "training", st["index"], lim, 1e3 * r["d_vertical"], 1e3 * r["d_horizontal"]))
+                co.append((kind, st["index"], lim, {**r.get("fixed", {}), **r["params"]}))
+    for kind in ("rigid", "wobbling"):
+        for lim in CONDITIONS:
+            for r in stored.get("held_out", {}).get(kind, {}).get(lim, []):
+                c = r["components"]
+                t1.append((kind, "held-out, v fitted", r["index"], lim, *(c[x] for x in COMPONENTS), r["score"],
+                           r["objective"]))
+                t2.append((kind, "held-out, v fitted", r["index"], lim, 1e3 * r["d_vertical"],
+                           1e3 * r["d_horizontal"]))
+    if held is not None:
+        for kind in ("rigid", "wobbling"):
+            for lim in CONDITIONS:
+                for r in held[kind][lim]:
+                    t1.append((kind, "held-out", r["index"], lim, *(r[x] for x in COMPONENTS), r["score"],
+                               r["objective"]))
+                    t2.append((kind, "held-out", r["index"], lim, 1e3 * r["d_vertical"],
+                               1e3 * r["d_horizontal"]))
+    return {"table1": t1, "table2": t2, "coefficients": co}
+
+
+def runner_summary(stored: Mapping, held: Mapping | None = None) -> dict:
+    """Means over the stances: ``kind -> set -> limit -> {objective, d_vertical}`` [%, m]."""
+    out = {}
+    for kind in ("rigid", "wobbling"):
+        out[kind] = {"training": {}}
+        for lim in CONDITIONS:
+            rows = [best_row(st[kind][lim]) for st in stored["stances"]]
+            out[kind]["training"][lim] = {"objective": float(_np.mean([r["objective"] for r in rows])),
+                                          "d_vertical": [r["d_vertical"] for r in rows]}
+        if "held_out" in stored:
+            out[kind]["held-out, v fitted"] = {
+                lim: {"objective": float(_np.mean([r["objective"] for r in stored["held_out"][kind][lim]])),
+                      "d_vertical": [r["d_vertical"] for r in stored["held_out"][kind][lim]]}
+                for lim in CONDITIONS}
+        if held is not None:
+            out[kind]["held-out"] = {lim: {"objective": float(_np.mean([r["objective"] for r in held[kind][lim]])),
+                                           "d_vertical": [r["d_vertical"] for r in held[kind][lim]]}
+                                     for lim in CONDITIONS}
+    return out
+
+
+def runner_reduced_check(runner: Runner | None = None, stored: Mapping | None = None, *,
+                         limit: str = "unrestricted", settings: Mapping | None = None) -> dict:
+    """A reduced rigid fit of the first training stance against its stored full fit (CI, a few s).
+
+    Passes when the stored best row, re-evaluated now, gives its stored
+    objective (it belongs to this model and target) and the reduced
+    objective is at least the stored one less 1 point (the full fit is not
+    beaten by a much shorter search: the stored fit is sound).  The ratio
+    of the objectives is reported, not tested (a 12-generation search stays
+    well above the full fit).
+
+    Returns
+    -------
+    dict
+        ``fit``, ``stored`` (best stored row), ``objective_ratio``, ``ok``.
+    """
+    runner = load_runner(**RUNNER) if runner is None else runner  # the chapter's runner
+    stored = runner_fits(runner=runner) if stored is None else stored
+    st = stored["stances"][0]
+    model, target, initial = runner_stance(runner, st["k"])
+    s = dict(RUNNER_REDUCED_SETTINGS if settings is None else settings)
+    with _warnings.catch_warnings():
+        _warnings.simplefilter("ignore", _fit.FitBoundWarning)
+        res = fit_condition(target, model.rigid(), rigid_free(initial, RUNNER_VELOCITY_SPREAD), limit, initial,
+                            seed=s.get("seed", 0), popsize=s["popsize"], maxiter=s["maxiter"],
+                            polish_evals=s.get("polish_evals", 300))
+    best = best_row(st["rigid"][limit])
+    now = evaluate_row(best, target, model.rigid(), initial)["objective"]
+    same = abs(now - best["objective"]) <= 1e-6 * max(1.0, best["objective"])
+    ratio = res.objective / best["objective"]
+    return {"fit": res, "stored": best, "objective_ratio": ratio, "stored_now": now,
+            "ok": bool(same and res.objective >= best["objective"] - 1.0)}
+
+
+def _fmt_list(xs, fmt="{:.1f}") -> str:
+    return "/".join(fmt.format(x) for x in xs)
+
+
+@reproduces(OBJECTIVE_ID, COMPRESSION_ID, chapter="pin-linked")
+def runner_study() -> Mapping[str, Outcome]:
+    """Allen et al.'s objective and compressions computed on a real runner: marked ``differs``.
+
+    The stored fits (:data:`RUNNER_FILE`) of :data:`RUNNER` are checked
+    against the runner's data and their best rows re-evaluated; the
+    held-out stances are evaluated (:func:`held_out_evaluation`).  Values:
+    ``akyy12.objective`` -- the mean over the three training stances of the
+    best objective of the wobbling model (Allen et al.'s structure) per
+    limit [%]; ``akyy12.compression`` -- its largest vertical foot
+    compression under the unrestricted limit in each training stance [mm]
+    (three stances in place of hop, step and jump).  Both are ``differs``
+    whatever their values: a running stance is not a triple-jump phase.
+    Without the RBDS data, the stored values are reported unchecked (the
+    note says so).
+
+    Returns
+    -------
+    dict
+        ``akyy12.objective``, ``akyy12.compression`` -> :class:`~runimpact.book.scorecard.Outcome`.
+    """
+    from .. import data as _dt
+    stored = runner_fits()
+    try:
+        runner = load_runner(stored["runner"]["subject"], stored["runner"]["speed"], side=stored["runner"]["side"])
+    except _dt.DataNotFoundError:
+        runner = None
+    held = None
+    if runner is not None:
+        stored = runner_fits(runner=runner)
+        body = runner_body(runner)
+        filt = _lowpassed_forces(runner.forces)
+        for st in stored["stances"]:
+            model, target, initial = runner_stance(runner, st["k"], body, _filtered=filt)
+            for kind, mdl in (("rigid", model.rigid()), ("wobbling", model)):
+                for lim in CONDITIONS:
+                    row = best_row(st[kind][lim])
+                    m = mdl.with_params(**row["fixed"]) if row.get("fixed") else mdl
+                    now = evaluate_row(row, target, m, initial)["objective"]
+                    if abs(now - row["objective"]) > 1e-6 * max(1.0, row["objective"]):
+                        raise RuntimeError(f"the stored {kind} {lim} fit of stance {st['k']} gives {now:.6g} % "
+                                           f"now, {row['objective']:.6g} % stored: regenerate the stored fits "
+                                           f"(write_runner_fits)")
+        held = held_out_evaluation(runner, stored)
+    s = runner_summary(stored, held)
+    who = stored["runner"]
+    wob, rig = s["wobbling"], s["rigid"]
+    J = [wob["training"][c]["objective"] for c in CONDITIONS]
+    d_unres = [1e3 * d for d in wob["training"]["unrestricted"]["d_vertical"]]
+    head = (f"DIFFERS BY CONSTRUCTION: a real runner's treadmill stance ({who['subject']}, {who['speed']:g} m/s, "
+            f"{who['mass']:g} kg, {who['side']} foot, RBDS data), not the triple-jump hop/step/jump of the "
+            f"paper: the numbers are the paper's quantities computed on another movement, not a reproduction. "
+            f"Model: HAT (moving with the pelvis: no trunk markers; free angle), thigh, shank, foot, driven "
+            f"by the measured hip/knee/ankle angles, thigh and shank lengths from the static calibration, de "
+            f"Leva inertias; target the measured GRF (50 Hz low-pass) of stances "
+            f"{[st['index'] for st in stored['stances']]} (training, each fitted in place of a phase). ")
+    by = ", ".join(f"{c}: wobbling {wob['training'][c]['objective']:.1f} %, rigid "
+                   f"{rig['training'][c]['objective']:.1f} %" for c in CONDITIONS)
+    if held is not None:
+        ho = ("; held-out stances " + str([r["index"] for r in held["rigid"]["unrestricted"]])
+              + " with the best training coefficients and their own measured touchdown velocities (no fit): "
+              + ", ".join(f"{c}: wobbling {wob['held-out'][c]['objective']:.1f} %, rigid "
+                          f"{rig['held-out'][c]['objective']:.1f} %" for c in CONDITIONS))
+    else:
+        ho = "; RBDS data not found: stored values, not re-evaluated, no held-out evaluation"
+    if "held_out" in stored:
+        ho += ("; held-out with the transferred coefficients and only the touchdown velocities fitted: "
+               + ", ".join(f"{c}: wobbling {wob['held-out, v fitted'][c]['objective']:.1f} %, rigid "
+                           f"{rig['held-out, v fitted'][c]['objective']:.1f} %" for c in CONDITIONS))
+    note_j = head + f"Mean best objective of the training stances per limit: {by}{ho}."
+    note_d = (head + f"Largest vertical foot compression of the unrestricted wobbling fits, per training stance: "
+              f"{_fmt_list(d_unres)} mm (rigid: "
+              f"{_fmt_list([1e3 * d for d in rig['training']['unrestricted']['d_vertical']])} mm); under the "
+              f"20 mm limit (wobbling): "
+              f"{_fmt_list([1e3 * d for d in wob['training']['20 mm']['d_vertical']])} mm.")
+    return {OBJECTIVE_ID: Outcome(J, note_j, status="differs"),
+            COMPRESSION_ID: Outcome(d_unres, note_d, status="differs")}
+
+
+__all__ += ["COMPRESSION_ID", "RUNNER_FILE", "RUNNER", "RUNNER_SPLIT", "RUNNER_SETTINGS",
+            "RUNNER_REDUCED_SETTINGS", "RUNNER_DT", "Runner", "runner_from_trials", "load_runner",
+            "runner_body", "runner_stance", "runner_stances", "runner_stance_fits", "write_runner_fits",
+            "runner_fits", "evaluate_params", "held_out_evaluation", "held_out_fits",
+            "RUNNER_VELOCITY_SPREAD", "RUNNER_HELD_OUT_SETTINGS", "runner_tables", "runner_summary",
+            "runner_reduced_check", "runner_study"]
