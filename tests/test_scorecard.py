@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+from pathlib import Path
 import subprocess
 import sys
 
@@ -33,11 +34,11 @@ def entries():
 
 
 def _csv_ids():
-    """Ids of the shared targets file, then of the project's own."""
+    """Ids of the shared targets file, then of the project's own (not in the shared one)."""
     ids = []
     for path in (scorecard.find_targets(), scorecard.PROJECT_TARGETS):
         with open(path, newline="", encoding="utf-8") as fh:
-            ids += [row["id"] for row in csv.DictReader(fh)]
+            ids += [row["id"] for row in csv.DictReader(fh) if row["id"] not in ids]
     return ids
 
 
@@ -414,7 +415,41 @@ def test_find_targets_missing(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
     with pytest.raises(FileNotFoundError, match="--targets"):
-        scorecard.find_targets()
+        scorecard.find_targets(packaged=False)
+    # Outside the repository the package's own table (every shared row) is used.
+    assert scorecard.find_targets() == scorecard.PROJECT_TARGETS
+
+
+def _rows(path):
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_packaged_targets_hold_every_shared_row():
+    """The packaged table agrees with the shared one row for row (scripts/sync-targets)."""
+    shared_path = scorecard.find_targets(packaged=False)
+    shared, packaged = _rows(shared_path), _rows(scorecard.PROJECT_TARGETS)
+    assert packaged[:len(shared)] == shared, (
+        "src/runimpact/book/targets.csv is out of date with the shared targets table: "
+        "run scripts/sync-targets")
+    shared_ids = {r["id"] for r in shared}
+    own = packaged[len(shared):]
+    assert own and not {r["id"] for r in own} & shared_ids
+    # The package's setuptools data include it.
+    pyproject = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text(encoding="utf-8")
+    assert '"book/*.csv"' in pyproject
+
+
+def test_targets_without_the_shared_table(tmp_path, monkeypatch):
+    """Outside the repository (no ../shared) the scorecard reads every target from the package."""
+    in_repo = scorecard.load_targets()
+    monkeypatch.delenv(scorecard.TARGETS_ENV, raising=False)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
+    outside = scorecard.load_targets()
+    assert outside == in_repo
+    assert scorecard.published("nl99.hard.impact_peak") == scorecard.parse_published(
+        scorecard.target("nl99.hard.impact_peak"))
 
 
 def test_project_targets(tmp_path):
@@ -427,11 +462,14 @@ def test_project_targets(tmp_path):
     # A project target is read like a shared one (one source for its published value).
     assert len(scorecard.published("akyy12.table1.totals")) == 9
     assert scorecard.planned_chapter(scorecard.target("akyy12.table1.totals")) == "pin-linked"
-    # Ids are unique across the two files.
+    # A row of the shared file comes from the shared file, never from the packaged copy.
     head = ",".join(scorecard.TARGET_COLUMNS)
     dup = tmp_path / "own.csv"
     dup.write_text(f"{head}\n{shared[0].id},s,w,q,1,N,number,\n", encoding="utf-8")
-    with pytest.raises(ValueError, match="already in"):
+    assert scorecard.load_targets(project=dup) == shared
+    dup.write_text(f"{head}\nproj.y,s,w,q,1,N,number,\nproj.y,s,w,q,2,N,number,\n",
+                   encoding="utf-8")
+    with pytest.raises(ValueError, match="repeated"):
         scorecard.load_targets(project=dup)
     extra = tmp_path / "extra.csv"
     extra.write_text(f"{head}\nproj.x,s,w,q,1,N,number,\n", encoding="utf-8")

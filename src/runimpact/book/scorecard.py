@@ -3,12 +3,16 @@
 The targets file (``reproduction-targets.csv``, columns ``id, source, where,
 quantity, published, unit, kind, note``) lists every number, range and claim
 of the reproduced studies.  It is shared, read-only material beside the
-repository.  Targets the project adds itself (published numbers the shared
-table does not list) live in the package's own targets file,
-``src/runimpact/targets.csv`` (:data:`PROJECT_TARGETS`), with the same
-columns; :func:`load_targets` reads both, shared rows first, and an id may
-appear only once across the two, so every published number still has one
-source.  Study functions, decorated with
+repository.  The package ships its own table, ``runimpact/book/targets.csv``
+(:data:`PROJECT_TARGETS`, same columns): every row of the shared table, as
+published there, followed by the targets the project adds itself (published
+numbers the shared table does not list).  So the scorecard and the chapters
+run outside the repository, after ``pip install`` of the package.  Where the
+shared table is found (:func:`find_targets`), it is the source of its rows
+and the packaged table adds only its own rows; ``tests/test_scorecard.py``
+checks that the packaged copy of the shared rows agrees with the shared
+table row for row (``scripts/sync-targets`` copies them).  Within each file
+an id appears once, so every published number has one source.  Study functions, decorated with
 :func:`reproduces`, compute the library's value of one or more targets;
 :func:`compute` runs them **when the scorecard is made** (nothing reproduced
 is stored) and returns one :class:`Entry` per target.
@@ -154,18 +158,23 @@ def _repo_root() -> Path:
     return Path(__file__).resolve().parents[3]
 
 
-def find_targets(path: str | os.PathLike | None = None) -> Path:
+def find_targets(path: str | os.PathLike | None = None, *, packaged: bool = True) -> Path:
     """Locate the targets file.
 
     Order: ``path`` if given; else the environment variable
     ``RUNIMPACT_TARGETS``; else ``../shared/reproduction-targets.csv``
     relative to the current directory or any of its parents; else the same
-    relative to the repository root of this package or any of its parents.
+    relative to the repository root of this package or any of its parents;
+    else (``packaged=True``) the package's own table,
+    :data:`PROJECT_TARGETS`, which holds every shared row.
 
     Parameters
     ----------
     path : str or path-like, optional
         Explicit location of the targets file.
+    packaged : bool, optional
+        Fall back on the packaged table when no shared file is found
+        (default ``True``); ``False`` raises instead.
 
     Returns
     -------
@@ -187,6 +196,8 @@ def find_targets(path: str | os.PathLike | None = None) -> Path:
     found, searched = find_shared(TARGETS_FILENAME)
     if found is not None:
         return found
+    if packaged and PROJECT_TARGETS.is_file():
+        return PROJECT_TARGETS
     raise FileNotFoundError(
         f"no targets file {TARGETS_FILENAME!r}: pass a path (--targets PATH), set "
         f"{TARGETS_ENV}, or place it in ../shared/ of the working directory or of the "
@@ -228,9 +239,11 @@ def load_targets(path: str | os.PathLike | None = None, *,
     path : str or path-like, optional
         Location of the (shared) targets file.
     project : bool or path-like, optional
-        Also read the project's own targets file, :data:`PROJECT_TARGETS`
-        (default ``True``); a path reads that file instead; ``False`` reads
-        the shared file alone.
+        Also read the package's own targets file, :data:`PROJECT_TARGETS`
+        (default ``True``), and add its rows whose ids the shared file does
+        not have (the project's targets; its copies of the shared rows are
+        not read again); a path reads that file instead; ``False`` reads the
+        shared file alone.
 
     Returns
     -------
@@ -250,10 +263,12 @@ def load_targets(path: str | os.PathLike | None = None, *,
         own = PROJECT_TARGETS if project is True else Path(project)
         if not own.is_file():
             raise FileNotFoundError(f"project targets file does not exist: {own}")
-        files.append(own)
+        if own.resolve() != files[0].resolve():
+            files.append(own)
     rows = []
     seen: dict[str, Path] = {}
     for p in files:
+        first = p is files[0]
         with open(p, newline="", encoding="utf-8") as fh:
             reader = csv.DictReader(fh)
             missing = [c for c in TARGET_COLUMNS if c not in (reader.fieldnames or [])]
@@ -264,8 +279,9 @@ def load_targets(path: str | os.PathLike | None = None, *,
                 if not t.id:
                     raise ValueError(f"targets file {p}, line {line}: empty id")
                 if t.id in seen:
-                    where = "" if seen[t.id] == p else f" (already in {seen[t.id]})"
-                    raise ValueError(f"targets file {p}, line {line}: id {t.id!r} repeated{where}")
+                    if seen[t.id] != p and not first:
+                        continue            # the packaged copy of a row of the shared file
+                    raise ValueError(f"targets file {p}, line {line}: id {t.id!r} repeated")
                 if t.kind not in KINDS:
                     raise ValueError(f"targets file {p}, line {line}: kind {t.kind!r} of {t.id!r} "
                                      f"is not one of {KINDS}")
