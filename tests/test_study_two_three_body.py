@@ -210,6 +210,36 @@ def test_two_peak_map_agrees_with_single_runs():
         tt.two_peak_map(m, "k1", k1, "k1", k1)
 
 
+def test_lowest_threshold_refines_below_the_coarse_grid():
+    m = ri.model("derrick")
+    low = tt.lowest_threshold(m, "k1", 20e3, 1000e3, "ratio", [0.15, 0.19, 0.23], n=30, n_fine=30)
+    # Refined: never above the coarse map's best row, and a real crossing on its row.
+    assert low.x <= np.nanmin(low.coarse.first_x())
+    a, b = low.threshold.bracket
+    for k1, expected in ((a, False), (b, True)):
+        mm = m.with_params(k1=k1, m1=low.y * 76.0, m2=(1 - low.y) * 76.0)
+        r = ri.simulate(mm, tt.T_END)
+        assert (impact_peak(r.t, r.grf, rule="simulated") is not None) == expected
+    assert 0.15 <= low.y <= 0.23 and 44e3 < low.x < 50e3
+    # On a very stiff ground the lower mass bounces off: two peaks are lost again.
+    assert low.lost_above is not None and low.lost_above > 200e3
+    with pytest.raises(ValueError, match="no point"):
+        tt.lowest_threshold(m, "k1", 1e3, 5e3, "ratio", [0.1, 0.2], n=4)
+    with pytest.raises(ValueError, match="increasing"):
+        tt.lowest_threshold(m, "k1", 20e3, 100e3, "ratio", [0.2, 0.1])
+
+
+def test_threshold_by_touchdown_sets_every_velocity():
+    kim = ri.model("kim")
+    out = tt.threshold_by_touchdown(kim, "k1", 50e3, 400e3, (0.8, 1.6), n=8)
+    (v1, t1), (v2, t2) = out
+    assert (v1, v2) == (0.8, 1.6) and t1.value > t2.value
+    one = tt.first_two_peaks(kim.with_params(v1_0=1.6, v2_0=1.6, v3_0=1.6), "k1", 50e3, 400e3, n=8, log=True)
+    assert one.value == pytest.approx(t2.value, rel=1e-12)
+    with pytest.raises(ValueError, match="velocities"):
+        tt.threshold_by_touchdown(kim, "k1", 50e3, 400e3, (0.0,))
+
+
 # ------------------------------------------------------------------ explorer
 def test_explorer_matches_simulate():
     ex = tt.TwoBodyExplorer(ratio=(15 / 76, 0.3), k1=(78.4,), c1=(760.0, 0.0), k2=(34.1,))

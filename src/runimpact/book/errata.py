@@ -330,8 +330,8 @@ _PRINTED_LIST = (
         W=_vec(["?", "?"], r"\begin{bmatrix} 0 \\ 0 \\ m_1 g \\ m_2 g \end{bmatrix}",
                "Four entries for a two-vector. The cells of Figs 3(b) and 3(c) read the same, and "
                "Kim's cell reads `0, 0, m_1 g, m_2 g, m_3 g`: the leading `0, 0` is a stray pair "
-               "there, which would make this model's printed W = [m1 g, m2 g]; models.md (and the "
-               "library, gravity=False) read W = 0 instead. The OCR cannot decide."),
+               "there, which would make this model's printed W = [m1 g, m2 g]; the library (gravity=False) "
+               "reads W = 0 instead. The OCR cannot decide."),
     ),
     PrintedModel(
         model="ozguven-berme", reference="Table 1, [36] (Fig. 3(b))",
@@ -400,7 +400,9 @@ _PRINTED_LIST = (
         W=_W4,
         cell_notes={
             ("C", 1, 3): _C_ROW1,
-            ("C", 3, 3): ("The OCR reads row 3 as `-c_1 & 0 & c_1`, while the same row of "
+            ("C", 3, 3): ("Probable erratum (the same kind of OCR evidence as C[1,3]; to be "
+                          "confirmed on the printed page): the OCR reads row 3 as `-c_1 & 0 & c_1`, "
+                          "while the same row of "
                           "Yue & Mester's Fig. 5(b) model (same body, same dampers) reads "
                           "`-c_1 & 0 & c_1 + c_4`. The damper c4 joins m3 and m4, so Newton's law "
                           "for m3 has -c1 (x3' - x1') - c4 (x3' - x4'): C[3,3] = c1 + c4. With c1 "
@@ -644,6 +646,15 @@ def _text_errata() -> list[Erratum]:
                                if reduces else
                                "The derived 2-D equations do not reduce to it at theta0 = 0, x = 0.")))
 
+    out.append(Erratum(
+        "spring-mass-2d", "eqs (4)-(5)", None, None,
+        "ΔL 'the vertical displacement of the mass'",
+        "ΔL = Δy + L0 (1 - cos θ): the compression of the leg spring", "erratum",
+        "Eq (5) adds to the vertical displacement Δy of the mass the term L0 (1 - cos θ), the "
+        "drop of a leg of rest length L0 swept to the angle θ: ΔL is the change of the leg's "
+        "length at mid-stance, its compression, which is what k_leg = F_max / ΔL (eq 4) needs. "
+        "The vertical displacement of the mass is Δy."))
+
     # --- two-body ---------------------------------------------------------
     for subject in ("A", "B"):
         ms = model("mizrahi-susak", subject=subject).params
@@ -669,9 +680,8 @@ def _text_errata() -> list[Erratum]:
         "the original's printed GRF equation (sign error)",
         "GRF = k1 x1 + c1 x1' (x down); -K2 P2 - C V2 in the original's upward convention",
         "erratum",
-        "From the project's notes (models.md), checked against Derrick et al. 2000; the "
-        "original is not among the seed texts. The review's Table 1 entries for this model agree "
-        "with the derivation."))
+        "From a reading of Derrick et al. 2000, whose text is not among the sources reproduced "
+        "in this book. The review's Table 1 entries for this model agree with the derivation."))
     dv = model("derrick").params
     out.append(Erratum(
         "derrick", "touchdown velocity (original paper)", None, None,
@@ -701,7 +711,7 @@ def _text_errata() -> list[Erratum]:
         "6.1 kg, the lower wobbling mass 12.6 kg.'",
         f"m2 (lower wobbling) = {lp['m2']:g} kg, m3 (upper rigid) = {lp['m3']:g} kg", "erratum",
         "Nigg & Liu 1999 swap the middle two masses in the text; Liu & Nigg 2000 and the review's "
-        "Table 2 give m2 = 6.00 and m3 = 12.58 kg (models.md, checked against Liu & Nigg 2000)."))
+        "Table 2 give m2 = 6.00 and m3 = 12.58 kg (as read in Liu & Nigg 2000)."))
     from ..models import Damper
     n_dampers = sum(isinstance(e, Damper) for e in ln.elements)
     out.append(Erratum(
@@ -717,13 +727,31 @@ def _text_errata() -> list[Erratum]:
         "Table 3's law is evaluated at every instant with the current x1 and x1', not the "
         "touchdown velocity."))
 
+    # --- three- and four-body: Table 3 against Table 1 and section 2.2 -------
+    out.append(Erratum(
+        "yue-mester-3", "W[1] (Table 1) against Table 3", None, None,
+        "W = [m1 g, m2 g, (m3 + m4) g] (the first three entries of the cell, no -F_g)",
+        "W1 = m1 g - F_g: Table 3 gives Fig. 4(b) the LN shoe law F_g", "erratum",
+        "Probable erratum: Table 3 lists [39], [40] (Figs 4(b), 5(a) and 5(b)) under the LN "
+        "shoe-ground law, so the three-body model's first equation carries -F_g; its cell in "
+        "Table 1 begins `m_1 g, m_2 g, (m_3 + m_4)g`, and the `m_1 g - F_g` that follows belongs "
+        "to the next model (the weight column is misaligned). The library derives W1 = m1 g - F_g."))
+    out.append(Erratum(
+        "yue-mester-4", "Table 3", None, None,
+        "Fig. 5(b) listed with the LN shoe-ground law F_g",
+        "no shoe-ground element: m1 is fixed to a vibrating platform (section 2.2)", "erratum",
+        "Section 2.2: 'the shoe-ground element is replaced by a vibrating platform that is fixed "
+        "to the lower-body rigid mass (Fig. 5(b))', while Table 3 gives Figs 4(b), 5(a) and 5(b) "
+        "the shoe law. The library stands m1 on a stiff linear contact k_p, c_p so that the model "
+        "can be simulated; the vibration chapter fixes m1 to the platform."))
+
     # --- five-body --------------------------------------------------------
     ly = _equations("ly")
     out.append(Erratum(
         "ly", "K", 3, None, None, str(list(ly.K.row(2))), "erratum",
-        "From the project's notes (models.md): the review's K row 3 misplaces a 0; it must be "
+        "Recorded from a reading of the printed review: its K row 3 misplaces a 0; it must be "
         "[-k1, -k3, k1 + k3 + k4 + k5, -(k4 + k5), 0]. The OCR keeps only the first three cells "
-        "of this row, so the misplaced 0 cannot be seen in the seed text."))
+        "of this row, so the misplaced 0 cannot be seen in the text available here."))
     out.append(Erratum(
         "ly", "Table 3, F_s and F_g", None, None,
         "F_s = -k6 (x1 - x5)((x1 - x5)/R0)^(b6 - 1) - c6 (x1' - x5'); F_g = -k_s x5",

@@ -138,6 +138,9 @@ __all__ = [
     "KINDS",
     "TwoPeakMap",
     "two_peak_map",
+    "threshold_by_touchdown",
+    "LowestThreshold",
+    "lowest_threshold",
     "TwoBodyExplorer",
 ]
 
@@ -943,6 +946,43 @@ def first_two_peaks(m: MSDModel, param: str, lo: float, hi: float, *, n: int = 2
     return Threshold(param, b, (a, b), values, has)
 
 
+def threshold_by_touchdown(m: MSDModel, param: str, lo: float, hi: float,
+                           velocities: Sequence[float], *, n: int = 25, log: bool = True,
+                           xtol: float = 1e-3, t_end: float = T_END, dt: float = DT) -> list:
+    """:func:`first_two_peaks` for several touchdown velocities of the whole body.
+
+    Every body of ``m`` starts at the same downward velocity ``v`` (the
+    assumption of the catalogue's Kim et al. and Mizrahi & Susak models,
+    whose papers' velocities are not in the review).
+
+    Parameters
+    ----------
+    m : runimpact.models.MSDModel
+    param : str
+        The varied parameter (SI units).
+    lo, hi : float
+        Scan range of ``param``.
+    velocities : sequence of float
+        Touchdown velocities, downward positive [m/s].
+    n, log, xtol, t_end, dt
+        As :func:`first_two_peaks`.
+
+    Returns
+    -------
+    list of (float, Threshold)
+        ``(v, threshold)`` for each velocity.
+    """
+    vs = [float(v) for v in velocities]
+    if not vs or any(not math.isfinite(v) or v <= 0 for v in vs):
+        raise ValueError(f"velocities must be positive and finite, got {velocities!r}")
+    out = []
+    for v in vs:
+        mv = m.with_params(**{name: v for name in m.touchdown_velocity})
+        out.append((v, first_two_peaks(mv, param, lo, hi, n=n, log=log, xtol=xtol,
+                                       t_end=t_end, dt=dt)))
+    return out
+
+
 #: Meaning of :attr:`TwoPeakMap.kind`.
 KINDS = {0: "one peak", 1: "impact peak below the active peak", 2: "impact peak above the active peak",
          3: "lower mass bounces off the ground"}
@@ -1032,6 +1072,117 @@ def two_peak_map(m: MSDModel, x_param: str, x_values, y_param: str, y_values, *,
     shape = Y.shape
     return TwoPeakMap(x_param, y_param, x, y, kind.reshape(shape), imp.reshape(shape),
                       act.reshape(shape), ims.reshape(shape))
+
+
+@dataclass(frozen=True)
+class LowestThreshold:
+    """The smallest ``x`` at which a model makes two peaks, over a range of ``y``.
+
+    Attributes
+    ----------
+    x_param, y_param : str
+        Parameter names (SI units, or ``"ratio"`` [-]).
+    y : float
+        The row of the smallest threshold (on the refined grid).
+    threshold : Threshold
+        :func:`first_two_peaks` in ``x`` at that ``y``, bisected.
+    coarse : TwoPeakMap
+        The map over every ``y`` that located the minimum.
+    fine : TwoPeakMap
+        The refined map around it (rows ``y_step`` apart).
+    lost_above : float or None
+        At that ``y``, the first ``x`` of the coarse map above the threshold
+        whose curve has no impact peak again (the condition is not monotonic
+        in ``x``: on a stiff ground element the lower mass bounces off); None
+        if the peak persists to the end of the map.
+    """
+
+    x_param: str
+    y_param: str
+    y: float
+    threshold: Threshold
+    coarse: TwoPeakMap
+    fine: TwoPeakMap
+    lost_above: float | None
+
+    @property
+    def x(self) -> float:
+        """The smallest threshold [unit of ``x_param``]."""
+        return self.threshold.value
+
+
+def lowest_threshold(m: MSDModel, x_param: str, x_lo: float, x_hi: float, y_param: str,
+                     y_values, *, n: int = 120, y_step: float | None = None, n_fine: int = 120,
+                     xtol: float = 1e-3, t_end: float = T_END, dt: float = DT) -> LowestThreshold:
+    """Find the smallest ``x`` (over every ``y``) at which the GRF makes two peaks.
+
+    Three steps: a map over ``y_values`` and ``n`` geometrically spaced ``x``
+    (:func:`two_peak_map`) locates the row with the smallest first two-peak
+    ``x``; a second map, on rows ``y_step`` apart within one coarse row of it
+    and ``n_fine`` values of ``x`` within one coarse ``x`` step of it, refines
+    the row; :func:`first_two_peaks` then bisects ``x`` on that row.  The
+    threshold curve has a kink at its minimum, so a coarse grid misses it
+    by one grid step in ``x``.
+
+    Parameters
+    ----------
+    m : runimpact.models.MSDModel
+    x_param, y_param : str
+        Parameter names (SI units) or ``"ratio"`` [-].
+    x_lo, x_hi : float
+        Range of ``x`` (positive, ``x_lo < x_hi``), its unit.
+    y_values : array_like
+        Coarse rows (increasing).
+    n, n_fine : int, optional
+        Values of ``x`` in the coarse and the fine map.
+    y_step : float, optional
+        Spacing of the fine rows (default a quarter of the coarse spacing).
+    xtol : float, optional
+        Relative width of the final bracket in ``x`` [-].
+    t_end, dt : float, optional
+        Simulated time and output interval [s].
+
+    Returns
+    -------
+    LowestThreshold
+
+    Raises
+    ------
+    ValueError
+        For a bad range, or when no point of the coarse map makes two peaks.
+    """
+    x_lo, x_hi = float(x_lo), float(x_hi)
+    if not (0 < x_lo < x_hi and math.isfinite(x_hi)):
+        raise ValueError(f"x_lo and x_hi must be positive and finite with x_lo < x_hi, "
+                         f"got {x_lo!r}, {x_hi!r}")
+    y = np.asarray(y_values, dtype=float)
+    if y.ndim != 1 or y.size < 2 or np.any(np.diff(y) <= 0):
+        raise ValueError("y_values must be at least two increasing values")
+    xs = np.geomspace(x_lo, x_hi, int(n))
+    coarse = two_peak_map(m, x_param, xs, y_param, y, t_end=t_end, dt=dt)
+    first = coarse.first_x()
+    if np.all(np.isnan(first)):
+        raise ValueError(f"no point of the map makes two peaks; widen the range of {x_param!r}")
+    j = int(np.nanargmin(first))
+    dy = float(np.min(np.diff(y)))
+    step = dy / 4 if y_step is None else _positive("y_step", y_step)
+    y_fine = np.arange(max(y[0], y[j] - dy), min(y[-1], y[j] + dy) + step / 2, step)
+    ratio = xs[1] / xs[0]
+    x_fine = np.geomspace(first[j] / ratio ** 2, first[j] * ratio, int(n_fine))
+    fine = two_peak_map(m, x_param, x_fine, y_param, y_fine, t_end=t_end, dt=dt)
+    ff = fine.first_x()
+    if np.all(np.isnan(ff)):      # cannot happen unless the map is inconsistent
+        raise RuntimeError("the refined map lost the two-peak region")
+    jf = int(np.nanargmin(ff))
+    y_best = float(y_fine[jf])
+    th = first_two_peaks(m, x_param, float(x_fine[0]), float(x_fine[-1]), n=int(n_fine), log=True,
+                         xtol=xtol, t_end=t_end, dt=dt, **{y_param: y_best})
+    # Where the peak is lost again along the nearest coarse row.
+    row = coarse.kind[j]
+    has = (row == 1) | (row == 2)
+    above = np.flatnonzero(~has & (xs > first[j]))
+    lost = float(xs[above[0]]) if above.size else None
+    return LowestThreshold(x_param, y_param, y_best, th, coarse, fine, lost)
 
 
 # ---------------------------------------------------------------------------
