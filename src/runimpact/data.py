@@ -3,14 +3,20 @@
 Treadmill running of 28 runners at 2.5, 3.5 and 4.5 m/s: ground reaction
 forces at 300 Hz, marker trajectories at 150 Hz, static calibration trials and
 metadata.  The project reads a few of its files to validate the models; it
-never ships them.  Get the data set from figshare,
-doi:10.6084/m9.figshare.4543435, and point the library at the directory that
-holds the files:
+never ships them.  :func:`download` fetches them from the data set's figshare
+record (doi:10.6084/m9.figshare.4543435) with pooch, each checked against the
+MD5 checksum the record lists and cached (a second call downloads nothing)::
+
+    import runimpact.data
+    runimpact.data.download()          # the files the book reads, into default_download_dir()
+
+The library looks for the files in
 
 1. the ``path`` argument of each function, else
 2. the environment variable ``RUNIMPACT_DATA``, else
 3. ``../shared/data/rbds`` relative to the repository root, the current
-   directory or any of its parents.
+   directory or any of its parents, else
+4. :func:`default_download_dir`, where :func:`download` puts them by default.
 
 A missing directory or file raises :class:`DataNotFoundError` (a
 :class:`FileNotFoundError`) saying which file, where it was looked for and
@@ -68,6 +74,12 @@ from .constants import G
 from . import metrics
 
 __all__ = [
+    "download",
+    "default_download_dir",
+    "figshare_files",
+    "subjects_from_info",
+    "BOOK_FILES",
+    "FIGSHARE_ARTICLE",
     "PAPER_DOI",
     "DATA_DOI",
     "ENV_VAR",
@@ -109,7 +121,9 @@ MAX_MEAN_SAMPLES = 10_000_000
 _FORCE_HEADER = ["Time", "Fx", "Fy", "Fz", "COPx", "COPy", "COPz", "Ty"]
 _WHERE = (
     f"Get the RBDS data set (Fukuchi, Fukuchi & Duarte 2017, doi:{PAPER_DOI}) from "
-    f"figshare, doi:{DATA_DOI} (https://doi.org/{DATA_DOI}), and give its directory "
+    f"figshare, doi:{DATA_DOI} (https://doi.org/{DATA_DOI}): run "
+    f"'python -c \"import runimpact.data; runimpact.data.download()\"' (the files the book "
+    f"reads, checked and cached), or download them by hand and give their directory "
     f"with the path argument or the {ENV_VAR} environment variable."
 )
 
@@ -141,6 +155,7 @@ def _candidates() -> list[Path]:
         c = (b / ".." / "shared" / "data" / "rbds").resolve()
         if c not in out:
             out.append(c)
+    out.append(default_download_dir())
     return out
 
 
@@ -875,3 +890,304 @@ def leg_length(subject, *, side: str = "mean", path=None) -> float:
             raise ValueError(f"the {name} marker of {st.subject} has no valid frame")
         values.append(float(np.nanmean(y)))
     return float(np.mean(values))
+
+
+# ---------------------------------------------------------------------------
+# downloading from the data set's figshare record
+# ---------------------------------------------------------------------------
+
+#: The data set's figshare record (article id of doi:10.6084/m9.figshare.4543435).
+FIGSHARE_ARTICLE = 4543435
+#: The figshare API the record's file list is read from.
+FIGSHARE_API = "https://api.figshare.com/v2"
+#: The files of the data set the book's chapters read (``subjects.csv`` is
+#: made from the record's ``RBDSinfo.txt`` by :func:`subjects_from_info`).
+BOOK_FILES = (
+    "RBDS002runT25forces.txt",
+    "RBDS008runT35forces.txt",
+    "RBDS008runT35markers.txt",
+    "RBDS008static.txt",
+)
+#: The data set's metadata file (one row per trial file), on the record.
+INFO_FILE = "RBDSinfo.txt"
+#: Name of the copy of the record's file list kept beside the downloads.
+LISTING_FILE = "figshare-files.json"
+#: Environment variable naming the directory :func:`download` uses by default.
+DOWNLOAD_ENV = "RUNIMPACT_DATA_CACHE"
+
+
+@dataclass(frozen=True)
+class RecordFile:
+    """One file of the figshare record.
+
+    Attributes
+    ----------
+    name : str
+        File name, e.g. ``"RBDS008runT35forces.txt"``.
+    url : str
+        Download address.
+    md5 : str
+        MD5 checksum the record lists (hex).
+    size : int
+        Size [bytes].
+    """
+
+    name: str
+    url: str
+    md5: str
+    size: int
+
+
+def default_download_dir() -> Path:
+    """Where :func:`download` puts the files unless told otherwise.
+
+    ``$RUNIMPACT_DATA_CACHE`` if set, else the user's cache directory
+    (``pooch.os_cache("runimpact") / "rbds"``, e.g. ``~/.cache/runimpact/rbds``
+    on Linux).
+    """
+    env = os.environ.get(DOWNLOAD_ENV)
+    if env:
+        return Path(env).expanduser().resolve()
+    import pooch
+
+    return Path(pooch.os_cache("runimpact")).resolve() / "rbds"
+
+
+def _listing_url(api: str, article: int) -> str:
+    return f"{api.rstrip('/')}/articles/{int(article)}/files?page_size=1000"
+
+
+def figshare_files(*, api: str = FIGSHARE_API, article: int = FIGSHARE_ARTICLE,
+                   timeout: float = 60.0) -> dict[str, RecordFile]:
+    """The files of the data set's figshare record, from the figshare API.
+
+    Parameters
+    ----------
+    api : str, optional
+        Base address of the figshare API (a test passes a local server's).
+    article : int, optional
+        The record's article id.
+    timeout : float, optional
+        Time allowed for the request [s].
+
+    Returns
+    -------
+    dict of str to RecordFile
+        By file name.  Where the record lists a name twice (it lists two
+        ``RBDSinfo.txt``), the later upload (the larger file id).
+
+    Raises
+    ------
+    DataNotFoundError
+        If the record cannot be read (the message says why and where).
+    """
+    return _parse_listing(_read_listing(_listing_url(api, article), timeout))
+
+
+def _read_listing(url: str, timeout: float) -> list:
+    import json
+    import urllib.error
+    import urllib.request
+
+    try:
+        req = urllib.request.Request(url, headers={"User-Agent": "runimpact"})
+        with urllib.request.urlopen(req, timeout=timeout) as resp:
+            return json.load(resp)
+    except (urllib.error.URLError, OSError, ValueError) as exc:
+        raise DataNotFoundError(
+            f"could not read the file list of the RBDS figshare record from {url}: {exc}. "
+            f"Check the network, or download the files by hand from https://doi.org/{DATA_DOI} "
+            f"and set {ENV_VAR} to their directory."
+        ) from exc
+
+
+def _parse_listing(items) -> dict[str, RecordFile]:
+    if not isinstance(items, list):
+        raise DataNotFoundError(f"the figshare record's file list is not a list: {str(items)[:200]}")
+    best: dict[str, tuple[int, RecordFile]] = {}
+    for it in items:
+        try:
+            name = str(it["name"])
+            md5 = str(it.get("supplied_md5") or it.get("computed_md5") or "")
+            rec = RecordFile(name, str(it["download_url"]), md5, int(it.get("size", 0)))
+            fid = int(it.get("id", 0))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise DataNotFoundError(f"unexpected entry in the figshare record's file list: "
+                                    f"{str(it)[:200]} ({exc})") from exc
+        if name not in best or fid > best[name][0]:
+            best[name] = (fid, rec)
+    return {n: r for n, (_, r) in best.items()}
+
+
+def download(files: Sequence[str] | None = None, path: str | os.PathLike | None = None, *,
+             subjects_table: bool = True, api: str = FIGSHARE_API,
+             article: int = FIGSHARE_ARTICLE, progress: bool = False,
+             timeout: float = 60.0) -> Path:
+    """Download RBDS files from the data set's figshare record (checked, cached).
+
+    Each file is fetched with :func:`pooch.retrieve` and checked against the
+    MD5 checksum that the record lists for it; a file already present with
+    that checksum is not downloaded again.  The record's file list is kept
+    beside the files (``figshare-files.json``), so a second call works
+    without the network once every file is there.
+
+    Parameters
+    ----------
+    files : sequence of str, optional
+        File names of the record, e.g. ``["RBDS001runT35forces.txt"]``.
+        Default: :data:`BOOK_FILES`, the files the book reads.
+    path : str or path-like, optional
+        Directory to put them in (created).  Default: ``$RUNIMPACT_DATA`` if
+        set, else :func:`default_download_dir`.
+    subjects_table : bool, optional
+        Also fetch ``RBDSinfo.txt`` and write the ``subjects.csv`` the
+        library reads (:func:`subjects_from_info`).  Default True.
+    api, article : optional
+        figshare API address and record id (tests point them at a local server).
+    progress : bool, optional
+        Show pooch's progress bar (needs ``tqdm``).
+    timeout : float, optional
+        Time allowed to read the file list [s].
+
+    Returns
+    -------
+    pathlib.Path
+        The directory holding the files; pass it as ``path`` or set
+        ``RUNIMPACT_DATA`` to it (the default directory is found without).
+
+    Raises
+    ------
+    DataNotFoundError
+        If the file list cannot be read and no copy of it is kept, or a file
+        is not on the record (the message lists similar names).
+    ValueError
+        If a downloaded file does not match its checksum (pooch's error; the
+        file is not kept).
+    """
+    import difflib
+    import json
+
+    import pooch
+
+    names = list(BOOK_FILES if files is None else files)
+    if isinstance(files, str):
+        raise TypeError("files must be a sequence of file names, not one string; "
+                        f"use files=[{files!r}]")
+    if path is not None:
+        dest = Path(path).expanduser()
+    elif os.environ.get(ENV_VAR):
+        dest = Path(os.environ[ENV_VAR]).expanduser()
+    else:
+        dest = default_download_dir()
+    dest.mkdir(parents=True, exist_ok=True)
+    kept = dest / LISTING_FILE
+    wanted = names + ([INFO_FILE] if subjects_table else [])
+    try:
+        raw = _read_listing(_listing_url(api, article), timeout)
+    except DataNotFoundError:
+        if not kept.is_file() or not all((dest / n).is_file() for n in wanted):
+            raise
+        raw = json.loads(kept.read_text(encoding="utf-8"))    # offline, everything cached
+    listing = _parse_listing(raw)
+    kept.write_text(json.dumps(raw, indent=1), encoding="utf-8")
+    for name in wanted:
+        rec = listing.get(name)
+        if rec is None:
+            close = difflib.get_close_matches(name, list(listing), n=3)
+            raise DataNotFoundError(
+                f"{name!r} is not a file of the RBDS figshare record (doi:{DATA_DOI})"
+                + (f"; did you mean {', '.join(map(repr, close))}?" if close else ""))
+        if not rec.md5:
+            raise DataNotFoundError(f"the figshare record lists no checksum for {name!r}; "
+                                    "download it by hand to check it yourself")
+        pooch.retrieve(rec.url, known_hash=f"md5:{rec.md5}", fname=name, path=dest,
+                       progressbar=progress)
+    if subjects_table:
+        subjects_from_info(dest / INFO_FILE, dest / "subjects.csv")
+    return dest.resolve()
+
+
+def _column(header: Sequence[str], *keys: str, required: bool = True) -> int | None:
+    low = [h.strip().lower() for h in header]
+    for key in keys:
+        for i, h in enumerate(low):
+            if h == key:
+                return i
+    for key in keys:
+        for i, h in enumerate(low):
+            if key in h:
+                return i
+    if required:
+        raise ValueError(f"RBDSinfo has no column like {keys[0]!r}; its columns are {list(header)}")
+    return None
+
+
+def subjects_from_info(info: str | os.PathLike, out: str | os.PathLike) -> Path:
+    """Write the library's ``subjects.csv`` from the data set's ``RBDSinfo.txt``.
+
+    ``RBDSinfo.txt`` is tab separated with one row per trial file (column
+    ``FileName``) and the subject's ``Subject``, ``Age`` [years], ``Height``
+    [cm], ``Mass`` [kg] and ``Gender``; a column whose name contains
+    ``strike`` gives the foot-strike pattern of each running trial (the
+    speed read from ``runT25``/``runT35``/``runT45`` in the file name) and
+    one containing ``shoe`` the shoe.  Columns are matched by name, without
+    regard to case.
+
+    Parameters
+    ----------
+    info : str or path-like
+        The ``RBDSinfo.txt`` file.
+    out : str or path-like
+        The ``subjects.csv`` to write (columns ``subject, age_years,
+        height_cm, mass_kg, sex, footstrike_2.5, footstrike_3.5,
+        footstrike_4.5, shoe``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``out``.
+
+    Raises
+    ------
+    ValueError
+        If a required column is missing (naming the columns found) or a
+        subject's values disagree between its rows.
+    """
+    import re
+
+    info, out = Path(info), Path(out)
+    with open(info, newline="", encoding="utf-8", errors="replace") as fh:
+        rows = list(csv.reader(fh, delimiter="\t"))
+    if not rows:
+        raise ValueError(f"{info} is empty")
+    header, body = rows[0], [r for r in rows[1:] if any(c.strip() for c in r)]
+    ci = {k: _column(header, k) for k in ("subject", "age", "height", "mass")}
+    ci["sex"] = _column(header, "gender", "sex")
+    cfile = _column(header, "filename", "file", required=False)
+    cstrike = _column(header, "footstrike", "strike", required=False)
+    cshoe = _column(header, "shoe", required=False)
+    table: dict[str, dict] = {}
+    for r in body:
+        r = r + [""] * (len(header) - len(r))
+        sid = _subject_id(r[ci["subject"]])
+        rec = table.setdefault(sid, {
+            "subject": sid, "age_years": r[ci["age"]].strip(), "height_cm": r[ci["height"]].strip(),
+            "mass_kg": r[ci["mass"]].strip(), "sex": r[ci["sex"]].strip(),
+            "footstrike_2.5": "", "footstrike_3.5": "", "footstrike_4.5": "",
+            "shoe": r[cshoe].strip() if cshoe is not None else ""})
+        for key in ("height_cm", "mass_kg"):
+            col = ci["height" if key == "height_cm" else "mass"]
+            if r[col].strip() and float(r[col]) != float(rec[key]):
+                raise ValueError(f"{info}: {sid} has {key} {rec[key]} and {r[col].strip()}")
+        if cfile is not None and cstrike is not None:
+            m = re.search(r"runT(25|35|45)", r[cfile])
+            if m and r[cstrike].strip():
+                rec[f"footstrike_{int(m.group(1)) / 10}"] = r[cstrike].strip()
+    cols = ["subject", "age_years", "height_cm", "mass_kg", "sex",
+            "footstrike_2.5", "footstrike_3.5", "footstrike_4.5", "shoe"]
+    with open(out, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=cols, lineterminator="\n")
+        w.writeheader()
+        for sid in sorted(table):
+            w.writerow(table[sid])
+    return out
