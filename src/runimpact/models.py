@@ -320,6 +320,18 @@ class _Declared:
         vals = model.values()
         return np.array([vals[s.name] for s in self.system().params], dtype=float)
 
+    def draw(self, ax=None, **options):
+        """Draw the model's schematic from its declaration (:func:`runimpact.schematic.draw`).
+
+        Masses, springs, dampers and contacts, labelled with their parameter
+        names, placed from the same topology that :meth:`equations` derives
+        the equations from.  ``options`` are those of
+        :func:`runimpact.schematic.draw`; returns the matplotlib Axes.
+        """
+        from .schematic import draw
+
+        return draw(self, ax=ax, **options)
+
     def symbol(self, name: str) -> sm.Symbol:
         """The SymPy symbol of a parameter, coordinate or contact force."""
         return _sym(name)
