@@ -121,6 +121,7 @@ _W, _H = 640.0, 360.0
 _ML, _MR, _MT, _MB = 64.0, 16.0, 16.0, 48.0
 
 _JS_FILENAME = "runimpact-explorer.js"
+_REF_COLOUR = "#666666"
 
 _display_counter = itertools.count(1)
 
@@ -240,6 +241,17 @@ def javascript_source() -> str | None:
     return path.read_text(encoding="utf-8") if path is not None else None
 
 
+def _categorical(values: Sequence[Any]) -> bool:
+    """Whether grid values are named options (strings) rather than numbers."""
+    return any(isinstance(v, str) for v in values)
+
+
+def _increasing(values: Sequence[Any]) -> bool:
+    """Whether numeric grid values increase strictly (then a value-spaced slider fits)."""
+    nums = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    return len(nums) == len(values) >= 2 and all(a < b for a, b in zip(nums, nums[1:]))
+
+
 def _script_safe(text: str) -> str:
     """Make text safe inside a ``<script>`` element."""
     return text.replace("</", "<\\/").replace("<!--", "<\\!--")
@@ -249,8 +261,17 @@ _CSS = """
 .rie-root{font-family:system-ui,-apple-system,"Segoe UI",sans-serif;font-size:.9rem;
 border:1px solid rgba(127,127,127,.4);border-radius:6px;padding:.6rem .8rem;margin:.8rem 0;max-width:44rem}
 .rie-root .rie-title{font-weight:600;margin:0 0 .4rem 0}
-.rie-root .rie-controls{display:grid;grid-template-columns:max-content 1fr 5.5rem;gap:.2rem .6rem;align-items:center}
-.rie-root .rie-controls input{width:100%;margin:0}
+.rie-root{container-type:inline-size}
+.rie-root .rie-controls{display:grid;grid-template-columns:minmax(8rem,max-content) minmax(8rem,1fr) 4.5rem;gap:.3rem .6rem;align-items:center}
+.rie-root .rie-controls input,.rie-root .rie-controls select{width:100%;margin:0;min-height:1.8rem;box-sizing:border-box}
+.rie-root .rie-controls input:focus-visible,.rie-root .rie-controls select:focus-visible{outline:2px solid #0072B2;outline-offset:2px}
+@container (max-width:34rem){.rie-root .rie-controls{grid-template-columns:1fr 4.5rem;gap:0 .6rem}
+.rie-root .rie-controls label{grid-column:1/-1;margin-top:.35rem}}
+@media (max-width:34rem){.rie-root .rie-controls{grid-template-columns:1fr 4.5rem;gap:0 .6rem}
+.rie-root .rie-controls label{grid-column:1/-1;margin-top:.35rem}}
+.rie-root .rie-status:empty,.rie-root .rie-note:empty{display:none}
+.rie-root .rie-status{color:#D55E00;margin:.2rem 0 0 0}
+.rie-root .rie-note{font-size:.8rem;margin:.2rem 0 0 0}
 .rie-root .rie-controls output{font-variant-numeric:tabular-nums}
 .rie-root svg.rie-plot{width:100%;height:auto;display:block;color:inherit}
 .rie-root table.rie-metrics{border-collapse:collapse;margin:.3rem 0 0 0}
@@ -258,6 +279,107 @@ border:1px solid rgba(127,127,127,.4);border-radius:6px;padding:.6rem .8rem;marg
 border-bottom:1px solid rgba(127,127,127,.3);font-variant-numeric:tabular-nums}
 .rie-root .rie-nojs{font-size:.8rem;opacity:.75;margin:.2rem 0 0 0}
 """.strip()
+
+
+def _svg_plot(d: Mapping[str, Any], x, ys, *, clip_id: str = "rie-clip",
+              reference: Sequence[Mapping[str, Any]] = ()) -> str:
+    """Inline SVG line plot (the geometry ``runimpact-explorer.js`` redraws).
+
+    ``d`` holds the axes (``xRange``, ``yRange``, ``xTicks``, ``yTicks``,
+    ``xTickLabels``, ``xLabel``, ``yLabel``, ``title``) and the curve labels
+    (``curves``); ``reference`` curves (``label``, ``x``, ``y``) are drawn
+    dashed in grey.
+    """
+    x0, x1 = d["xRange"]
+    y0, y1 = d["yRange"]
+    pw, ph = _W - _ML - _MR, _H - _MT - _MB
+
+    def sx(v):
+        return _ML + (v - x0) * pw / ((x1 - x0) or 1.0)
+
+    def sy(v):
+        return _MT + ph - (v - y0) * ph / ((y1 - y0) or 1.0)
+
+    out = [
+        f'<svg class="rie-plot" viewBox="0 0 {_W:g} {_H:g}" role="img" '
+        f'xmlns="http://www.w3.org/2000/svg" aria-label="{escape(d["title"])}">'
+    ]
+    out.append('<g class="rie-axes" fill="none" stroke="currentColor">')
+    for t in d["xTicks"]:
+        px = sx(t)
+        out.append(
+            f'<line x1="{px:.1f}" y1="{_MT:g}" x2="{px:.1f}" y2="{_MT + ph:g}" '
+            'stroke-opacity="0.12"/>'
+        )
+    for t in d["yTicks"]:
+        py = sy(t)
+        out.append(
+            f'<line x1="{_ML:g}" y1="{py:.1f}" x2="{_ML + pw:g}" y2="{py:.1f}" '
+            'stroke-opacity="0.12"/>'
+        )
+    out.append(
+        f'<rect x="{_ML:g}" y="{_MT:g}" width="{pw:g}" height="{ph:g}" '
+        'stroke-opacity="0.6"/></g>'
+    )
+    out.append('<g class="rie-ticks" fill="currentColor" font-size="12">')
+    tick_labels = d.get("xTickLabels") or [_display_number(t) for t in d["xTicks"]]
+    for t, label in zip(d["xTicks"], tick_labels):
+        out.append(
+            f'<text x="{sx(t):.1f}" y="{_MT + ph + 16:g}" '
+            f'text-anchor="middle">{escape(label)}</text>'
+        )
+    for t in d["yTicks"]:
+        out.append(
+            f'<text x="{_ML - 6:g}" y="{sy(t) + 4:.1f}" '
+            f'text-anchor="end">{escape(_display_number(t))}</text>'
+        )
+    out.append(
+        f'<text class="rie-xlabel" x="{_ML + pw / 2:g}" y="{_H - 8:g}" '
+        f'text-anchor="middle" font-size="13">{escape(d["xLabel"])}</text>'
+    )
+    out.append(
+        f'<text class="rie-ylabel" transform="translate(14 {_MT + ph / 2:g}) '
+        f'rotate(-90)" text-anchor="middle" font-size="13">'
+        f"{escape(d['yLabel'])}</text></g>"
+    )
+    out.append(
+        f'<defs><clipPath id="{clip_id}">'
+        f'<rect x="{_ML:g}" y="{_MT:g}" width="{pw:g}" height="{ph:g}"/>'
+        "</clipPath></defs>"
+    )
+    out.append(f'<g class="rie-curves" fill="none" stroke-width="2" '
+               f'clip-path="url(#{clip_id})">')
+    for i, y in enumerate(ys):
+        pts = " L".join(f"{sx(a):.1f},{sy(b):.1f}" for a, b in zip(x.tolist(), y.tolist()))
+        colour = PALETTE[i % len(PALETTE)]
+        out.append(
+            f'<path class="rie-curve" data-curve="{i}" stroke="{colour}" d="M{pts}"/>'
+        )
+    for i, r in enumerate(reference):
+        pts = " L".join(f"{sx(a):.1f},{sy(b):.1f}" for a, b in zip(list(r["x"]), list(r["y"])))
+        out.append(f'<path class="rie-reference" data-reference="{i}" stroke="{_REF_COLOUR}" '
+                   f'stroke-dasharray="6 4" d="M{pts}"/>')
+    out.append("</g>")
+    out.append('<g class="rie-legend" font-size="12" fill="currentColor">')
+    for i, label in enumerate(d["curves"]):
+        ly = _MT + 14 + 16 * i
+        lx = _ML + pw - 8
+        colour = PALETTE[i % len(PALETTE)]
+        out.append(
+            f'<line x1="{lx - 22:g}" y1="{ly - 4:g}" x2="{lx - 4:g}" y2="{ly - 4:g}" '
+            f'stroke="{colour}" stroke-width="2"/>'
+            f'<text x="{lx - 26:g}" y="{ly:g}" text-anchor="end">{escape(label)}</text>'
+        )
+    for i, r in enumerate(reference):
+        ly = _MT + 14 + 16 * (len(d["curves"]) + i)
+        lx = _ML + pw - 8
+        out.append(
+            f'<line x1="{lx - 22:g}" y1="{ly - 4:g}" x2="{lx - 4:g}" y2="{ly - 4:g}" '
+            f'stroke="{_REF_COLOUR}" stroke-width="2" stroke-dasharray="6 4"/>'
+            f'<text x="{lx - 26:g}" y="{ly:g}" text-anchor="end">{escape(r["label"])}</text>'
+        )
+    out.append("</g></svg>")
+    return "".join(out)
 
 
 # --------------------------------------------------------------------------
@@ -399,86 +521,8 @@ class Explorer:
         """
         if index is None:
             index = self.point_index()
-        d = self.data
         x, ys, _ = self._point_arrays(index)
-        x0, x1 = d["xRange"]
-        y0, y1 = d["yRange"]
-        pw, ph = _W - _ML - _MR, _H - _MT - _MB
-
-        def sx(v):
-            return _ML + (v - x0) * pw / ((x1 - x0) or 1.0)
-
-        def sy(v):
-            return _MT + ph - (v - y0) * ph / ((y1 - y0) or 1.0)
-
-        out = [
-            f'<svg class="rie-plot" viewBox="0 0 {_W:g} {_H:g}" role="img" '
-            f'xmlns="http://www.w3.org/2000/svg" aria-label="{escape(d["title"])}">'
-        ]
-        out.append('<g class="rie-axes" fill="none" stroke="currentColor">')
-        for t in d["xTicks"]:
-            px = sx(t)
-            out.append(
-                f'<line x1="{px:.1f}" y1="{_MT:g}" x2="{px:.1f}" y2="{_MT + ph:g}" '
-                'stroke-opacity="0.12"/>'
-            )
-        for t in d["yTicks"]:
-            py = sy(t)
-            out.append(
-                f'<line x1="{_ML:g}" y1="{py:.1f}" x2="{_ML + pw:g}" y2="{py:.1f}" '
-                'stroke-opacity="0.12"/>'
-            )
-        out.append(
-            f'<rect x="{_ML:g}" y="{_MT:g}" width="{pw:g}" height="{ph:g}" '
-            'stroke-opacity="0.6"/></g>'
-        )
-        out.append('<g class="rie-ticks" fill="currentColor" font-size="12">')
-        tick_labels = d.get("xTickLabels") or [_display_number(t) for t in d["xTicks"]]
-        for t, label in zip(d["xTicks"], tick_labels):
-            out.append(
-                f'<text x="{sx(t):.1f}" y="{_MT + ph + 16:g}" '
-                f'text-anchor="middle">{escape(label)}</text>'
-            )
-        for t in d["yTicks"]:
-            out.append(
-                f'<text x="{_ML - 6:g}" y="{sy(t) + 4:.1f}" '
-                f'text-anchor="end">{escape(_display_number(t))}</text>'
-            )
-        out.append(
-            f'<text class="rie-xlabel" x="{_ML + pw / 2:g}" y="{_H - 8:g}" '
-            f'text-anchor="middle" font-size="13">{escape(d["xLabel"])}</text>'
-        )
-        out.append(
-            f'<text class="rie-ylabel" transform="translate(14 {_MT + ph / 2:g}) '
-            f'rotate(-90)" text-anchor="middle" font-size="13">'
-            f"{escape(d['yLabel'])}</text></g>"
-        )
-        out.append(
-            f'<defs><clipPath id="{clip_id}">'
-            f'<rect x="{_ML:g}" y="{_MT:g}" width="{pw:g}" height="{ph:g}"/>'
-            "</clipPath></defs>"
-        )
-        out.append(f'<g class="rie-curves" fill="none" stroke-width="2" '
-                   f'clip-path="url(#{clip_id})">')
-        for i, y in enumerate(ys):
-            pts = " L".join(f"{sx(a):.1f},{sy(b):.1f}" for a, b in zip(x.tolist(), y.tolist()))
-            colour = PALETTE[i % len(PALETTE)]
-            out.append(
-                f'<path class="rie-curve" data-curve="{i}" stroke="{colour}" d="M{pts}"/>'
-            )
-        out.append("</g>")
-        out.append('<g class="rie-legend" font-size="12" fill="currentColor">')
-        for i, label in enumerate(d["curves"]):
-            ly = _MT + 14 + 16 * i
-            lx = _ML + pw - 8
-            colour = PALETTE[i % len(PALETTE)]
-            out.append(
-                f'<line x1="{lx - 22:g}" y1="{ly - 4:g}" x2="{lx - 4:g}" y2="{ly - 4:g}" '
-                f'stroke="{colour}" stroke-width="2"/>'
-                f'<text x="{lx - 26:g}" y="{ly:g}" text-anchor="end">{escape(label)}</text>'
-            )
-        out.append("</g></svg>")
-        return "".join(out)
+        return _svg_plot(self.data, x, ys, clip_id=clip_id)
 
     # -- HTML representation ---------------------------------------------------
     def to_html(self, *, inline_js: bool | None = None) -> str:
@@ -506,14 +550,30 @@ class Explorer:
         html.append('<div class="rie-controls">')
         for ci, c in enumerate(self.data["controls"]):
             cid = f"{root_id}-c{ci}"
-            value_text = escape(_label_value(self.controls[c["name"]][c["default"]]))
-            html.append(
-                f'<label for="{cid}">{escape(c["label"])}</label>'
-                f'<input type="range" class="rie-slider" id="{cid}" data-control="{ci}" '
-                f'min="0" max="{len(c["values"]) - 1}" step="1" value="{c["default"]}" '
-                f'aria-valuetext="{value_text}" disabled>'
-                f'<output class="rie-value" for="{cid}">{value_text}</output>'
-            )
+            values = self.controls[c["name"]]
+            value_text = escape(_label_value(values[c["default"]]))
+            label = f'<label for="{cid}">{escape(c["label"])}</label>'
+            out = f'<output class="rie-value" for="{cid}">{value_text}</output>'
+            if _categorical(values):
+                # a choice among named options: a dropdown
+                opts = "".join(
+                    f'<option value="{i}"{" selected" if i == c["default"] else ""}>'
+                    f"{escape(_label_value(v))}</option>" for i, v in enumerate(values))
+                html.append(f'{label}<select class="rie-select" id="{cid}" data-control="{ci}" '
+                            f'disabled>{opts}</select>{out}')
+            elif _increasing(c["values"]):
+                # numbers: the slider's position is the value, snapped to the grid
+                lo, hi = c["values"][0], c["values"][-1]
+                html.append(
+                    f'{label}<input type="range" class="rie-slider" id="{cid}" '
+                    f'data-control="{ci}" data-spacing="value" min="{lo!r}" max="{hi!r}" '
+                    f'step="any" value="{c["values"][c["default"]]!r}" '
+                    f'aria-valuetext="{value_text}" disabled>{out}')
+            else:
+                html.append(
+                    f'{label}<input type="range" class="rie-slider" id="{cid}" '
+                    f'data-control="{ci}" min="0" max="{len(c["values"]) - 1}" step="1" '
+                    f'value="{c["default"]}" aria-valuetext="{value_text}" disabled>{out}')
         html.append("</div>")
         html.append(self.svg(index, clip_id=f"{root_id}-clip"))
         if self.metric_names:
@@ -651,14 +711,10 @@ class Explorer:
         )
 
     def _repr_mimebundle_(self, include=None, exclude=None, **kwargs):
-        bundle: dict[str, Any] = {"text/plain": repr(self), "text/html": self.to_html()}
-        try:
-            view = self.widget()._repr_mimebundle_()
-        except ImportError:  # pragma: no cover - ipywidgets is a dependency
-            view = None
-        if view and WIDGET_VIEW_MIME in view:
-            bundle[WIDGET_VIEW_MIME] = view[WIDGET_VIEW_MIME]
-        return bundle
+        # The HTML block alone: it redraws in the page in a live notebook too,
+        # and, unlike an ipywidgets view, still works in a reopened notebook
+        # (no "model not found").  ``widget()`` remains for kernel-side use.
+        return {"text/plain": repr(self), "text/html": self.to_html()}
 
 
 # --------------------------------------------------------------------------
@@ -944,3 +1000,483 @@ def explorer(
             stacklevel=2,
         )
     return ex
+
+
+# ==========================================================================
+# Explorers that simulate in the browser
+# ==========================================================================
+# :func:`simulation_explorer` ships the model itself, not a grid: its
+# equations printed as JavaScript from the same SymPy system the library
+# compiles (:mod:`runimpact.jscodegen`), the integrator and the metrics
+# (``runimpact-sim.js``, a port of :func:`runimpact.integrate.dopri5` and
+# of :mod:`runimpact.metrics`).  Every slider move simulates again in the
+# page (a few milliseconds), so the sliders are continuous.  The HTML block
+# is the only representation (no ipywidgets view): it works in the static
+# book, in JupyterLab or the classic notebook while the kernel runs, and in
+# a reopened (trusted) notebook without one.
+
+_SIM_JS_FILENAME = "runimpact-sim.js"
+
+#: The metrics a simulation explorer can tabulate (name -> definition), all
+#: computed with :mod:`runimpact.metrics`' definitions on the simulated GRF.
+SIM_METRICS = {
+    "impact peak (BW)": "metrics.impact_peak (value / body weight)",
+    "impact peak (N)": "metrics.impact_peak (value)",
+    "time of impact peak (ms)": "metrics.impact_peak (time)",
+    "active peak (BW)": "metrics.active_peak after the impact peak (value / body weight)",
+    "active peak (N)": "metrics.active_peak after the impact peak (value)",
+    "time of active peak (ms)": "metrics.active_peak (time)",
+    "peak force (N)": "largest GRF on the output grid",
+    "peak force (BW)": "largest GRF on the output grid / body weight",
+    "contact time (ms)": "first take-off time (GRF back to zero, located by the integrator)",
+    "max loading rate (BW/s)": "metrics.loading_rate_max / body weight",
+    "loading rate 20-80 % (BW/s)": "metrics.loading_rate_20_80 / body weight",
+    "max displacement (mm)": "largest downward displacement of the first body",
+}
+
+
+class Slider:
+    """A continuous slider of a simulation explorer.
+
+    The slider takes any value in ``[lo, hi]`` (``step="any"``): dragging
+    moves it continuously; the arrow keys move it by 1 % of the range and
+    Page Up / Page Down by 10 % (the browser's keyboard steps).
+
+    Parameters
+    ----------
+    label : str
+        Label with the display unit, e.g. ``"k1 (kN/m)"``.
+    lo, hi : float
+        Range, in display units.
+    params : str or mapping
+        Model parameter(s) the slider sets.  A name, or a mapping name ->
+        ``factor`` or ``(factor, offset)``: the parameter's SI value is
+        ``offset + factor * value`` (``factor`` 1e3 turns kN/m into N/m).
+        With ``relative=True`` the SI value is ``value`` times the model's
+        own value of the parameter (a factor on a published value).
+    default : float, optional
+        Initial value [display units]; default: the first model's value of
+        the first parameter, converted back.
+    relative : bool
+        See ``params``.
+    """
+
+    def __init__(self, label: str, lo: float, hi: float, params, *, default: float | None = None,
+                 relative: bool = False) -> None:
+        self.label = str(label)
+        self.lo, self.hi = float(lo), float(hi)
+        if not (math.isfinite(self.lo) and math.isfinite(self.hi) and self.hi > self.lo):
+            raise ValueError(f"slider {label!r}: need finite lo < hi, got {lo!r}, {hi!r}")
+        if isinstance(params, str):
+            params = {params: 1.0}
+        if not isinstance(params, Mapping) or not params:
+            raise TypeError(f"slider {label!r}: params must be a parameter name or a non-empty "
+                            f"mapping name -> factor or (factor, offset)")
+        self.params: dict[str, tuple[float, float]] = {}
+        for name, spec in params.items():
+            f, o = (spec if isinstance(spec, (tuple, list)) else (spec, 0.0))
+            f, o = float(f), float(o)
+            if not (math.isfinite(f) and math.isfinite(o)) or f == 0:
+                raise ValueError(f"slider {label!r}: parameter {name!r} needs a finite non-zero "
+                                 f"factor and a finite offset, got {spec!r}")
+            self.params[str(name)] = (f, o)
+        self.relative = bool(relative)
+        self.default = None if default is None else float(default)
+        if self.default is not None and not self.lo <= self.default <= self.hi:
+            raise ValueError(f"slider {label!r}: default {default!r} outside [{lo!r}, {hi!r}]")
+
+    def si(self, value: float, model_values: Mapping[str, float]) -> dict[str, float]:
+        """SI parameter values for a slider value (display units)."""
+        out = {}
+        for name, (f, o) in self.params.items():
+            out[name] = value * model_values[name] if self.relative else o + f * value
+        return out
+
+    def __repr__(self) -> str:
+        return f"Slider({self.label!r}, {self.lo:g}, {self.hi:g}, {list(self.params)})"
+
+
+def _model_values(model) -> dict[str, float]:
+    return {k: (math.nan if v is None else float(v)) for k, v in model.params.items()}
+
+
+def _sim_metric_values(t, grf, takeoffs, x1, bw, rule) -> dict[str, float | None]:
+    """The :data:`SIM_METRICS` of one run (None where undefined)."""
+    from .. import metrics as mt
+
+    out: dict[str, float | None] = dict.fromkeys(SIM_METRICS)
+    out["peak force (N)"] = float(np.max(grf))
+    out["peak force (BW)"] = float(np.max(grf)) / bw
+    out["contact time (ms)"] = 1e3 * takeoffs[0] if takeoffs else None
+    out["max displacement (mm)"] = 1e3 * float(np.max(x1))
+    try:
+        ip = mt.impact_peak(t, grf, rule=rule)
+        ap = mt.active_peak(t, grf, impact=ip)
+    except ValueError:
+        return out
+    if ip is not None:
+        out["impact peak (BW)"] = ip.value / bw
+        out["impact peak (N)"] = ip.value
+        out["time of impact peak (ms)"] = 1e3 * ip.time
+    out["active peak (BW)"] = ap.value / bw
+    out["active peak (N)"] = ap.value
+    out["time of active peak (ms)"] = 1e3 * ap.time
+    try:
+        out["max loading rate (BW/s)"] = mt.loading_rate_max(t, grf) / bw
+        out["loading rate 20-80 % (BW/s)"] = mt.loading_rate_20_80(t, grf) / bw
+    except ValueError:
+        pass
+    return out
+
+
+class SimulationExplorer:
+    """An explorer that simulates the model in the page (see :func:`simulation_explorer`).
+
+    Attributes
+    ----------
+    models : dict of str to model
+        The choices of the dropdown (one entry without a dropdown).
+    sliders : list of Slider
+    curves : dict of str to str
+        Curve label -> model output (``"grf"``, ``"grf_x"``...).
+    metric_names : list of str
+    """
+
+    def __init__(self, models, sliders, curves, metric_names, *, title, choice_label,
+                 default_choice, y_unit, x_label, y_label, t_end, t_show, rule, settings,
+                 reference, note) -> None:
+        from ..jscodegen import javascript_model
+
+        self.models = models
+        self.sliders = sliders
+        self.curves = curves
+        self.metric_names = metric_names
+        self.title = title
+        self.choice_label = choice_label
+        self.default_choice = default_choice
+        self.y_unit = y_unit
+        self.x_label, self.y_label = x_label, y_label
+        self.t_end, self.t_show, self.rule = t_end, t_show, rule
+        self.settings = settings
+        self.reference = reference
+        self.note = note
+        self._js = {name: javascript_model(m) for name, m in models.items()}
+        self._values = {name: _model_values(m) for name, m in models.items()}
+        for name, js in self._js.items():
+            for c in curves.values():
+                if c not in js.output_names:
+                    raise ValueError(f"curve output {c!r} is not an output of model {name!r} "
+                                     f"(outputs: {js.output_names})")
+            for s in sliders:
+                for p in s.params:
+                    if p not in js.param_names:
+                        raise ValueError(f"slider {s.label!r}: {p!r} is not a parameter of model "
+                                         f"{name!r} (parameters: {js.param_names})")
+        self.defaults = []
+        first = self._values[default_choice]
+        for s in sliders:
+            if s.default is None:
+                name, (f, o) = next(iter(s.params.items()))
+                d = 1.0 if s.relative else (first[name] - o) / f
+                if not s.lo <= d <= s.hi:
+                    raise ValueError(f"slider {s.label!r}: the model's value {d:g} lies outside "
+                                     f"[{s.lo:g}, {s.hi:g}]; give a default")
+                s.default = d
+            self.defaults.append(s.default)
+
+    # -- Python side: the same simulation and metrics ------------------------
+    def params_for(self, choice: str | None = None, values: Sequence[float] | None = None
+                   ) -> dict[str, float]:
+        """SI parameter values of the model ``choice`` for slider ``values``."""
+        choice = self.default_choice if choice is None else choice
+        if choice not in self.models:
+            raise ValueError(f"choice {choice!r} is not one of {list(self.models)}")
+        values = self.defaults if values is None else list(values)
+        if len(values) != len(self.sliders):
+            raise ValueError(f"values: need {len(self.sliders)} slider values, got {len(values)}")
+        p = dict(self._values[choice])
+        for s, v in zip(self.sliders, values):
+            p.update(s.si(float(v), self._values[choice]))
+        return p
+
+    def run(self, choice: str | None = None, values: Sequence[float] | None = None) -> dict:
+        """Simulate with :func:`runimpact.simulate` as the page does.
+
+        Returns
+        -------
+        dict
+            ``t`` [s], ``result`` (the SimulationResult), ``curves`` (label
+            -> display values), ``metrics`` (name -> value or None),
+            ``body_weight`` [N].
+        """
+        from ..simulate import simulate
+
+        choice = self.default_choice if choice is None else choice
+        p = self.params_for(choice, values)
+        m = self.models[choice]
+        res = simulate(m, self.t_end, params={k: v for k, v in p.items() if math.isfinite(v)},
+                       **self.settings)
+        bw = res.body_weight()
+        scale = bw if self.y_unit == "BW" else 1.0
+        curves = {}
+        for label, out in self.curves.items():
+            y = res.grf if out == "grf" else res.forces[out]
+            curves[label] = np.asarray(y) / scale
+        mets = _sim_metric_values(res.t, res.grf, res.takeoffs, res.x[:, 0], bw, self.rule)
+        return {"t": res.t, "result": res, "curves": curves, "body_weight": bw,
+                "metrics": {n: mets[n] for n in self.metric_names}}
+
+    # -- HTML -------------------------------------------------------------------
+    def _config(self) -> dict:
+        choices = list(self.models)
+        model_keys = []
+        for name in choices:
+            model_keys.append(hashlib.sha1(self._js[name].source.encode()).hexdigest()[:12])
+        controls = []
+        for s, d in zip(self.sliders, self.defaults):
+            controls.append({"label": s.label, "min": s.lo, "max": s.hi, "value": d, "relative": s.relative,
+                             "params": [[n, f, o] for n, (f, o) in s.params.items()]})
+        return {
+            "v": 2, "mode": "sim", "title": self.title, "xLabel": self.x_label,
+            "yLabel": self.y_label, "choiceLabel": self.choice_label, "choices": choices,
+            "defaultChoice": choices.index(self.default_choice), "models": model_keys,
+            "overrides": [{k: v for k, v in self._values[c].items() if math.isfinite(v)}
+                          for c in choices],
+            "controls": controls,
+            "curves": [{"label": k, "output": v} for k, v in self.curves.items()],
+            "yUnit": self.y_unit, "metrics": self.metric_names, "rule": self.rule,
+            "tEnd": self.t_end, "tShow": self.t_show,
+            "settings": {"dt": self.settings["dt"], "rtol": self.settings["rtol"],
+                         "atol": self.settings["atol"], "hMax": self.settings["h_max"]},
+            "reference": [{"label": r["label"], "x": [float(_fmt(v)) for v in r["x"]],
+                           "y": [float(_fmt(v)) for v in r["y"]]} for r in self.reference],
+        }
+
+    def _plot_data(self, run: dict) -> tuple[dict, np.ndarray, list[np.ndarray]]:
+        """Grid-explorer style ``data`` for :func:`_svg_plot` (first paint)."""
+        t_ms = 1e3 * run["t"]
+        keep = t_ms <= (1e3 * self.t_show if self.t_show else np.inf) + 1e-9
+        x = t_ms[keep]
+        ys = [y[keep] for y in run["curves"].values()]
+        idx = decimate_indices(ys, DEFAULT_MAX_POINTS)
+        x, ys = x[idx], [y[idx] for y in ys]
+        xs_all = [x] + [np.asarray(r["x"]) for r in self.reference]
+        ys_all = ys + [np.asarray(r["y"]) for r in self.reference]
+        x_hi = 1e3 * self.t_show if self.t_show else max(float(a.max()) for a in xs_all)
+        _, _, xt = _nice_axis(0.0, x_hi)
+        xt = [v for v in xt if v <= x_hi + 1e-9]
+        lo = min(0.0, min(float(a.min()) for a in ys_all))
+        hi = max(float(a.max()) for a in ys_all)
+        a, b, yt = _nice_axis(lo, hi)
+        data = {"title": self.title, "xLabel": self.x_label, "yLabel": self.y_label,
+                "xRange": [0.0, x_hi], "yRange": [a, b], "xTicks": xt, "yTicks": yt,
+                "xTickLabels": None, "curves": list(self.curves)}
+        return data, x, ys
+
+    def to_html(self, *, inline_js: bool | None = None) -> str:
+        """Self-contained HTML block: controls, first-paint SVG and metrics, model, scripts.
+
+        Parameters
+        ----------
+        inline_js : bool, optional
+            Embed ``runimpact-sim.js`` and ``runimpact-explorer.js``.  Default:
+            true unless ``RUNIMPACT_EXPLORER_JS`` is ``external``.
+        """
+        if inline_js is None:
+            inline_js = os.environ.get("RUNIMPACT_EXPLORER_JS", "inline") != "external"
+        cfg = self._config()
+        payload = json.dumps(cfg, separators=(",", ":"))
+        digest = hashlib.sha1(payload.encode("utf-8")).hexdigest()[:10]
+        root_id = f"rie-{digest}-{next(_display_counter)}"
+        run = self.run()
+        data, x, ys = self._plot_data(run)
+        html = [f'<div class="rie-root rie-sim" id="{root_id}" data-rie-version="2">']
+        html.append(f"<style>{_CSS}</style>")
+        html.append(f'<p class="rie-title">{escape(self.title)}</p>')
+        html.append('<div class="rie-controls">')
+        if len(self.models) > 1:
+            cid = f"{root_id}-choice"
+            opts = "".join(
+                f'<option value="{i}"{" selected" if c == self.default_choice else ""}>'
+                f"{escape(c)}</option>" for i, c in enumerate(self.models))
+            html.append(f'<label for="{cid}">{escape(self.choice_label)}</label>'
+                        f'<select class="rie-select" id="{cid}" disabled>{opts}</select>'
+                        '<span class="rie-spacer"></span>')
+        for ci, (s, d) in enumerate(zip(self.sliders, self.defaults)):
+            cid = f"{root_id}-c{ci}"
+            text = escape(_fmt(d))
+            html.append(
+                f'<label for="{cid}">{escape(s.label)}</label>'
+                f'<input type="range" class="rie-slider" id="{cid}" data-control="{ci}" '
+                f'min="{s.lo!r}" max="{s.hi!r}" step="any" value="{d!r}" '
+                f'aria-valuetext="{text}" disabled>'
+                f'<output class="rie-value" for="{cid}">{text}</output>')
+        html.append("</div>")
+        html.append(_svg_plot(data, x, ys, clip_id=f"{root_id}-clip", reference=self.reference))
+        if self.metric_names:
+            html.append('<table class="rie-metrics"><tbody>')
+            for mi, name in enumerate(self.metric_names):
+                html.append(f"<tr><th>{escape(name)}</th><td class=\"rie-metric\" "
+                            f'data-metric="{mi}">'
+                            f"{escape(_display_number(run['metrics'][name]))}</td></tr>")
+            html.append("</tbody></table>")
+        html.append('<p class="rie-status" role="status" aria-live="polite"></p>')
+        if self.note:
+            html.append(f'<p class="rie-note">{escape(self.note)}</p>')
+        html.append('<p class="rie-nojs">Static view for the default parameters; the '
+                    "simulation in the page needs JavaScript.</p>")
+        html.append(f'<script type="application/json" class="rie-data">{_script_safe(payload)}'
+                    "</script></div>")
+        if inline_js:
+            for src in (_static_source(_SIM_JS_FILENAME), javascript_source()):
+                if src is not None:
+                    html.append(f"<script>{_script_safe(src)}</script>")
+        seen = set()
+        for name in self.models:
+            key = hashlib.sha1(self._js[name].source.encode()).hexdigest()[:12]
+            if key in seen:
+                continue
+            seen.add(key)
+            html.append("<script>(window.runimpactModels=window.runimpactModels||{})"
+                        f"[{json.dumps(key)}]={_script_safe(self._js[name].source)};</script>")
+        html.append(
+            "<script>(function(){var id=" + json.dumps(root_id) + ";"
+            "if(window.runimpactExplorer&&window.runimpactExplorer.version>=2){"
+            "window.runimpactExplorer.mount(document.getElementById(id));}else{"
+            "(window.runimpactExplorerQueue=window.runimpactExplorerQueue||[]).push(id);}})();"
+            "</script>")
+        return "".join(html)
+
+    def __repr__(self) -> str:
+        return (f"<SimulationExplorer {self.title!r}: models {list(self.models)}, sliders "
+                f"{[s.label for s in self.sliders]}>")
+
+    def _repr_mimebundle_(self, include=None, exclude=None, **kwargs):
+        return {"text/plain": repr(self), "text/html": self.to_html()}
+
+
+def _static_source(filename: str) -> str | None:
+    path = Path(__file__).resolve().parent / "_static" / filename
+    return path.read_text(encoding="utf-8") if path.is_file() else None
+
+
+def simulation_explorer(
+    models,
+    sliders: Sequence[Slider],
+    *,
+    title: str,
+    curves: Mapping[str, str] | None = None,
+    metrics: Sequence[str] = ("impact peak (BW)", "time of impact peak (ms)",
+                              "active peak (BW)", "contact time (ms)"),
+    choice_label: str = "model",
+    default_choice: str | None = None,
+    y_unit: str = "BW",
+    x_label: str = "time from touchdown (ms)",
+    y_label: str | None = None,
+    t_end: float = 0.3,
+    t_show: float | None = None,
+    rule: str = "simulated",
+    reference: Sequence[Mapping[str, Any]] = (),
+    note: str = "",
+    dt: float = 1e-4,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    h_max: float = 1e-3,
+) -> SimulationExplorer:
+    """An explorer that simulates the model in the reader's browser.
+
+    The page gets the model's equations printed as JavaScript from its SymPy
+    system (:func:`runimpact.jscodegen.javascript_model`) and a port of the
+    library's integrator and metrics; every move of a slider or the dropdown
+    simulates from touchdown again with :func:`runimpact.simulate`'s
+    settings and redraws the curves and the metrics.
+
+    Parameters
+    ----------
+    models : model or mapping of str to model
+        One model, or the options of a dropdown (e.g. ``{"hard shoe": ...,
+        "soft shoe": ...}``); every slider's parameters must belong to every
+        model.
+    sliders : sequence of Slider
+        Continuous controls.
+    title : str
+        Title shown once, above the controls.
+    curves : mapping of str to str, optional
+        Curve label -> model output (default ``{"vertical GRF": "grf"}``).
+    metrics : sequence of str
+        Names from :data:`SIM_METRICS` to tabulate.
+    choice_label : str
+        Label of the dropdown.
+    default_choice : str, optional
+        Initial option of the dropdown (default: the first).
+    y_unit : {"BW", "N"}
+        Curves in body weights or newtons.
+    x_label, y_label : str
+        Axis labels with units (default y label from ``y_unit``).
+    t_end : float
+        Longest simulated time [s] (runs stop at take-off).
+    t_show : float, optional
+        Fixed length of the time axis [s]; default: to take-off.
+    rule : {"simulated", "measured"}
+        Impact-peak rule (:func:`runimpact.metrics.impact_peak`).
+    reference : sequence of mapping
+        Fixed curves drawn dashed beside the reader's: ``{"label", "x" (ms),
+        "y" (display unit)}`` -- the published or measured curve.
+    note : str
+        One line under the explorer (e.g. what the reference curve is).
+    dt, rtol, atol, h_max : float
+        Integrator settings [s, -, m or m/s, s], as :func:`runimpact.simulate`.
+
+    Returns
+    -------
+    SimulationExplorer
+
+    Raises
+    ------
+    ValueError
+        For an unknown metric, curve output, choice or slider parameter, or
+        a slider whose default lies outside its range.
+    """
+    if not isinstance(models, Mapping):
+        models = {getattr(models, "title", None) or getattr(models, "name", "model"): models}
+    models = dict(models)
+    if not models:
+        raise ValueError("models must hold at least one model")
+    from ..simulate import _resolve_model
+    models = {str(k): _resolve_model(m) for k, m in models.items()}
+    if default_choice is None:
+        default_choice = next(iter(models))
+    if default_choice not in models:
+        raise ValueError(f"default_choice {default_choice!r} is not one of {list(models)}")
+    sliders = list(sliders)
+    for s in sliders:
+        if not isinstance(s, Slider):
+            raise TypeError(f"sliders must be Slider objects, got {type(s).__name__}")
+    curves = dict(curves or {"vertical GRF": "grf"})
+    metrics = [str(m) for m in metrics]
+    unknown = [m for m in metrics if m not in SIM_METRICS]
+    if unknown:
+        raise ValueError(f"unknown metric(s) {unknown}; choose from {list(SIM_METRICS)}")
+    if y_unit not in ("BW", "N"):
+        raise ValueError(f"y_unit must be 'BW' or 'N', got {y_unit!r}")
+    if rule not in ("simulated", "measured"):
+        raise ValueError(f"rule must be 'simulated' or 'measured', got {rule!r}")
+    refs = []
+    for r in reference:
+        xr, yr = np.asarray(r["x"], dtype=float), np.asarray(r["y"], dtype=float)
+        if xr.shape != yr.shape or xr.ndim != 1 or xr.size < 2 or not (
+                np.all(np.isfinite(xr)) and np.all(np.isfinite(yr))):
+            raise ValueError(f"reference {r.get('label')!r}: x and y must be finite 1-D arrays "
+                             f"of the same length")
+        idx = decimate_indices([yr], DEFAULT_MAX_POINTS)
+        refs.append({"label": str(r["label"]), "x": xr[idx], "y": yr[idx]})
+    from ..simulate import _settings
+    _settings(dt, rtol, atol, h_max, t_end)
+    settings = {"dt": float(dt), "rtol": float(rtol), "atol": float(atol), "h_max": float(h_max)}
+    if y_label is None:
+        y_label = "vertical GRF (BW)" if y_unit == "BW" else "vertical GRF (N)"
+    return SimulationExplorer(models, sliders, curves, metrics, title=str(title),
+                              choice_label=str(choice_label), default_choice=default_choice,
+                              y_unit=y_unit, x_label=x_label, y_label=y_label, t_end=float(t_end),
+                              t_show=None if t_show is None else float(t_show), rule=rule,
+                              settings=settings, reference=refs, note=str(note))
