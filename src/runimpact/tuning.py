@@ -44,9 +44,12 @@ Search (:func:`compass_search`)
 The compass search of Kolda, Lewis & Torczon (2003, Algorithm 3.2), here
 written for this module (SciPy has no pattern search), on box bounds: from
 the current point ``x`` with step ``D`` it evaluates the ``2n`` points
-``x +- D e_i`` (each projected onto the box; a projection that lands on
-``x`` itself is skipped), all in one call of the objective (a *complete*
-poll: for the models here, one compiled sweep).  If the best of them is
+``x +- D e_i`` and, by default, the ``2^n`` diagonal points
+``x + D (+-1, ..., +-1)`` (each projected onto the box; a projection that
+lands on ``x`` itself is skipped), all in one call of the objective (a
+*complete* poll: for the models here, one compiled sweep).  The diagonals
+matter for the costs here: sums of absolute values have kinks along
+curves, and on such a valley floor the coordinate directions alone stall.  If the best of them is
 lower than ``f(x)`` the search moves there and keeps ``D``; otherwise it
 halves ``D``.  It stops when
 
@@ -100,11 +103,14 @@ __all__ = [
     "defined",
     "SearchResult",
     "compass_search",
+    "PATTERNS",
     "Tuning",
     "Landscape",
     "ActiveModel",
 ]
 
+#: Poll patterns of :func:`compass_search`.
+PATTERNS = ("rose", "compass")
 #: Window of the vibration amplitude Lambda after touchdown, t [s].
 LAMBDA_WINDOW = 0.1
 #: The review's three costs (eqs 11, 12, 13).
@@ -419,7 +425,8 @@ def _count(name, value):
 
 def compass_search(fun: Callable[[np.ndarray], np.ndarray], x0, lower, upper, *,
                    step: float = 0.5, min_step: float = 1e-3, max_evaluations: int = 500,
-                   target: float | None = None, names: Sequence[str] | None = None) -> SearchResult:
+                   target: float | None = None, names: Sequence[str] | None = None,
+                   pattern: str = "rose") -> SearchResult:
     """Minimise ``fun`` on a box by compass search (module docstring).
 
     Parameters
@@ -442,6 +449,14 @@ def compass_search(fun: Callable[[np.ndarray], np.ndarray], x0, lower, upper, *,
         cost that cannot be negative).
     names : sequence of str, optional
         Coordinate names, for the messages.
+    pattern : {"rose", "compass"}, optional
+        Poll directions: ``"compass"``, the ``2n`` coordinate directions
+        ``+-e_i``; ``"rose"`` (default), those and the ``2^n`` diagonals
+        ``(+-1, ..., +-1)``.  Both span every direction positively, so for a
+        smooth objective both converge; on an objective with a kink along
+        a diagonal valley (a sum of absolute values, as the costs here) the
+        coordinate directions alone stall on the valley floor, away from
+        the minimum (``tests/test_tuning.py`` shows one).
 
     Returns
     -------
@@ -480,6 +495,14 @@ def compass_search(fun: Callable[[np.ndarray], np.ndarray], x0, lower, upper, *,
     max_evaluations = _count("max_evaluations", max_evaluations)
     if target is not None:
         target = float(target)
+    if pattern not in PATTERNS:
+        raise ValueError(f"pattern must be one of {PATTERNS}, got {pattern!r}")
+    dirs = [s * e for e in np.eye(n) for s in (1.0, -1.0)]
+    if pattern == "rose":
+        if n > 6:
+            raise ValueError(f"pattern 'rose' has 2**n diagonal directions; use 'compass' for n = {n} > 6")
+        dirs += [np.array(c, dtype=float) for c in np.ndindex(*(2,) * n)]
+        dirs = dirs[:2 * n] + [2.0 * c - 1.0 for c in dirs[2 * n:]]
     names = [f"x[{i}]" for i in range(n)] if names is None else [str(s) for s in names]
     if len(names) != n:
         raise ValueError(f"names must have {n} entries (as x0), got {len(names)}")
@@ -506,12 +529,10 @@ def compass_search(fun: Callable[[np.ndarray], np.ndarray], x0, lower, upper, *,
             reason = "min_step"
             break
         cand = []
-        for i in range(n):
-            for s in (1.0, -1.0):
-                y = x.copy()
-                y[i] = min(max(x[i] + s * step, lo[i]), hi[i])
-                if y[i] != x[i]:
-                    cand.append(y)
+        for d in dirs:
+            y = np.minimum(np.maximum(x + step * d, lo), hi)
+            if np.any(y != x) and not any(np.array_equal(y, c) for c in cand):
+                cand.append(y)
         room = max_evaluations - len(points)
         if not cand:                      # every poll point projects onto x
             step *= 0.5
@@ -672,6 +693,8 @@ class ActiveModel:
         Lambda's window, simulated time and output interval [s].
     step, min_step, max_evaluations
         Settings of :func:`compass_search` (in the logarithms).
+    coarse : int
+        Default coarse grid of :meth:`tune` (0: none).
 
     Raises
     ------
@@ -686,7 +709,8 @@ class ActiveModel:
     def __init__(self, base, bounds: Mapping[str, tuple] | None = None, *,
                  shoe: Sequence[str] = ("b", "d"), wobbling: str = "m2", rigid: str = "m1",
                  window: float = LAMBDA_WINDOW, t_end: float = T_END, dt: float = DT,
-                 step: float = 0.5, min_step: float = 1e-3, max_evaluations: int = 400):
+                 step: float = 0.5, min_step: float = 1e-3, max_evaluations: int = 400,
+                 coarse: int = 0):
         if not (hasattr(base, "with_params") and hasattr(base, "values") and hasattr(base, "body_names")):
             raise TypeError(f"base must be a model (runimpact.model(...)), got {type(base).__name__}")
         self.base = base
@@ -723,6 +747,9 @@ class ActiveModel:
         self.window = _positive("window", window)
         self.t_end, self.dt = _positive("t_end", t_end), _positive("dt", dt)
         self.settings = {"step": step, "min_step": min_step, "max_evaluations": max_evaluations}
+        if isinstance(coarse, bool) or not isinstance(coarse, numbers.Integral) or coarse < 0 or coarse == 1:
+            raise ValueError(f"coarse must be 0 (no coarse grid) or an integer of at least 2, got {coarse!r}")
+        self.coarse = int(coarse)
         self.default = self.evaluate(self.default_shoe, [list(self.default_controls.values())]).row(0)
         if not math.isfinite(self.default["lam"]):
             raise ValueError(f"the default run of {base.name!r} cannot serve as the reference: "
@@ -775,7 +802,8 @@ class ActiveModel:
 
     # -- the controller -------------------------------------------------------
     def tune(self, shoe: Mapping[str, float], cost_name: str, *,
-             start: Mapping[str, float] | None = None, target: float | None = 0.0) -> Tuning:
+             start: Mapping[str, float] | None = None, target: float | None = 0.0,
+             coarse: int | None = None) -> Tuning:
         """Retune the controlled parameters for ``shoe`` by compass search on ``cost_name``.
 
         Parameters
@@ -789,6 +817,14 @@ class ActiveModel:
         target : float or None, optional
             Stop when the cost reaches this (default 0, which only an exact
             match reaches; None to always run until the step is small).
+        coarse : int, optional
+            If at least 2, first evaluate a ``coarse`` x ``coarse`` grid
+            evenly spaced in the logarithms over the bounds (with the start;
+            one sweep) and start the compass search from its best point with
+            a step of half a grid cell.  The costs have kinks (absolute
+            values) and several valleys, where a compass search from one
+            start can stop at a local minimum.  0: the search alone, from
+            ``start``.  Default: the model's ``coarse`` setting.
 
         Returns
         -------
@@ -815,22 +851,52 @@ class ActiveModel:
             lo, hi = self.bounds[k]
             if not lo <= x0[k] <= hi:
                 raise ValueError(f"start: {k} = {x0[k]:g} lies outside its bounds ({lo:g}, {hi:g})")
-        lo = np.log([self.bounds[k][0] for k in self.names])
-        hi = np.log([self.bounds[k][1] for k in self.names])
-        z0 = np.log([x0[k] for k in self.names])
+        lo_lin = np.array([self.bounds[k][0] for k in self.names])
+        hi_lin = np.array([self.bounds[k][1] for k in self.names])
+        lo, hi = np.log(lo_lin), np.log(hi_lin)
+        x0_lin = np.array([x0[k] for k in self.names])
+        z0 = np.log(x0_lin)
+
+        def linear(z):
+            # exp(log(x)) need not be x: the start and the bounds map back exactly
+            x = np.exp(z)
+            for i in range(len(z)):
+                if z[i] == z0[i]:
+                    x[i] = x0_lin[i]
+                elif z[i] == lo[i]:
+                    x[i] = lo_lin[i]
+                elif z[i] == hi[i]:
+                    x[i] = hi_lin[i]
+            return x
+
         cache = {}
 
         def objective(Z):
-            f = self.evaluate(s, np.exp(Z))
+            X = np.array([linear(z) for z in Z])
+            f = self.evaluate(s, X)
             j = cost(cost_name, f, self.default)
             for z, jj, i in zip(Z, j, range(len(Z))):
                 cache[tuple(z)] = (float(jj), f.row(i))
             return j
 
-        res = compass_search(objective, z0, lo, hi, target=target, names=self.names, **self.settings)
-        opt = {k: float(np.exp(v)) for k, v in zip(self.names, res.x)}
-        for i, side in res.at_bound.items():      # exactly on a bound: the bound's own value
-            opt[self.names[i]] = self.bounds[self.names[i]][0 if side == "lower" else 1]
+        first = z0
+        step = self.settings["step"]
+        coarse = self.coarse if coarse is None else coarse
+        if coarse:
+            # a coarse log-grid over the bounds, the start included, in one sweep; the search
+            # starts at its best point with a step of half a grid cell
+            n = _count("coarse", coarse)
+            if n < 2:
+                raise ValueError(f"coarse must be 0 (no coarse grid) or at least 2, got {coarse!r}")
+            axes = [np.linspace(a, b, n) for a, b in zip(lo, hi)]
+            Z = np.array([z0] + [list(p) for p in np.array(np.meshgrid(*axes, indexing="ij")).reshape(
+                len(axes), -1).T])
+            j = objective(Z)
+            first = Z[int(np.argmin(j))]
+            step = max(self.settings["min_step"], 0.5 * float(axes[0][1] - axes[0][0]))
+        settings = {**self.settings, "step": step}
+        res = compass_search(objective, first, lo, hi, target=target, names=self.names, **settings)
+        opt = {k: float(v) for k, v in zip(self.names, linear(res.x))}
         at = dict(bounds_reached(opt, self.bounds))
         at.update({self.names[i]: side for i, side in res.at_bound.items()})
         if at:
