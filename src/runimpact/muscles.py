@@ -137,7 +137,8 @@ __all__ = [
     "SEC_K", "SEC_CK", "ECCENTRIC_PLATEAU", "FALLBACK_WIDTH", "FALLBACK_FT", "MIN_ACTIVATION",
     "ECCENTRIC_LINEAR", "MUSCLES", "JOINTS", "SYMBOLS", "LAWS", "OPENSIM_SOURCE",
     "time_constants", "hill_constants", "activation_rate", "activation_step",
-    "force_length", "force_velocity", "cc_velocity", "force_velocity_slopes", "sec_force",
+    "force_length", "force_velocity", "cc_velocity", "force_velocity_slopes",
+    "force_velocity_slope_expressions", "sec_force",
     "sec_strain_at_fo", "MuscleParameters", "opensim_parameters", "Muscle", "leg_muscles",
     "isometric_equilibrium", "contraction_velocity", "muscle_derivatives",
     "GAIT10DOF18MUSC", "path_length", "moment_arms", "joint_torques",
@@ -243,7 +244,14 @@ _f_S = _lamb("S", _FV_ARGS)
 _f_sec = _lamb("sec_force", ["L_SEC", "L_u", "F_o", "K", "C_K"])
 
 
-def _slopes_exprs():
+def force_velocity_slope_expressions():
+    """dv_CC/dF_m of the concentric and eccentric laws at F_m = F_ov, as SymPy expressions.
+
+    Returns
+    -------
+    (sympy.Expr, sympy.Expr)
+        Both simplify to ``b / (F_ov + a)`` [m/(s N)] with the reading of B9--B10.
+    """
     s = SYMBOLS
     fov = LAWS["F_ov"]
     con = sm.diff(LAWS["v_concentric"], s["F_m"]).subs(s["F_m"], fov)
@@ -489,7 +497,7 @@ def force_velocity_slopes(f_max, l_opt, activation=1.0, fl=1.0, ft=FALLBACK_FT,
         [m/(s N)]; the reading of B9--B10 makes the three equal.
     """
     p = _fv_params(f_max, activation, fl, ft, plateau, l_opt)
-    con, ecc = _slopes_exprs()
+    con, ecc = force_velocity_slope_expressions()
     args = [SYMBOLS[a] for a in _FV_ARGS]
     fcon = sm.lambdify(args, con)
     fecc = sm.lambdify(args, ecc)
