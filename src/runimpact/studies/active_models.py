@@ -403,7 +403,7 @@ def active_constant_force() -> Mapping[str, Outcome]:
             f"validation fit in its own shoe): J_f keeps both peaks within {100 * FORCE_TOL:g} %, "
             f"J_v1 keeps Lambda within {100 * VIBRATION_TOL:g} %, J_fv keeps both peaks and Lambda "
             f"within these limits. Compass search in "
-            f"log(k2, c2), k2 1-100 kN/m, c2 50-5000 N s/m, from the published 6 kN/m, 650 N s/m. "
+            f"log(k2, c2), k2 1-100 kN/m, c2 50-5000 N s/m, from the best point of a 7 x 7 log-grid over the bounds and the published 6 kN/m, 650 N s/m. "
             f"Holds if every testable part holds on both bodies. {test.note()}. Both bodies are "
             f"substitutes: the review's body (Zadpoor et al. 2007's modified model) is not available.")
     return {"review.claim.active_constant_force": Outcome(test.verdict, note)}
