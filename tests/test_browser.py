@@ -1,6 +1,6 @@
 """Headless-browser tests of the built book (``_build/html``).
 
-Run after ``scripts/build-book``::
+The tests of the built book run after ``scripts/build-book``::
 
     pytest -m browser tests/test_browser.py
 
@@ -9,6 +9,11 @@ every request to any other host is blocked and recorded, and the tests fail
 if a page tried to load anything from the network.  The browser is Debian's
 Chromium (``/usr/bin/chromium``, see ``scripts/install-browser``) driven by
 the Playwright Python package; no browser is ever downloaded.
+
+The tests of an explorer that simulates in the page build a page of their
+own from :func:`runimpact.book.widgets.simulation_explorer` and need no book
+build: they compare the page's impact peaks with :func:`runimpact.simulate`,
+time its updates, and use it at 390 px and with the keyboard.
 
 The tests skip when ``_build/html`` or Chromium is missing, unless the
 environment variable ``RUNIMPACT_REQUIRE_BROWSER=1`` is set (as
@@ -228,3 +233,145 @@ def test_every_page_loads_offline(page_factory, base_url):
     assert p.errors == [], f"JavaScript errors: {p.errors}"
     assert p.failed == [], f"local requests failed: {p.failed}"
     assert p.external == [], f"pages tried to load from the network: {p.external}"
+
+
+# ---------------------------------------------------------------------------
+# Explorers that simulate in the page, on a page of their own (no book build)
+# ---------------------------------------------------------------------------
+# The model is the Liu-Nigg model, hard and soft shoe in a dropdown, with the
+# sliders the chapter uses; the page holds the explorer's HTML block exactly
+# as a notebook output holds it.
+import json as _json  # noqa: E402
+
+import numpy as _np  # noqa: E402
+
+SIM_PAGE = "explorer.html"
+UPDATE_BUDGET_MS = 50.0
+
+
+@pytest.fixture(scope="module")
+def sim_explorer():
+    from runimpact.book import widgets
+    from runimpact.studies import liu_nigg as ln
+
+    vel = {v: 1.0 for v in ("v1_0", "v2_0", "v3_0", "v4_0")}
+    return widgets.simulation_explorer(
+        {"hard shoe": ln.ln_model("hard"), "soft shoe": ln.ln_model("soft")},
+        [widgets.Slider("k1 (kN/m)", 1.0, 12.0, {"k1": 1e3}),
+         widgets.Slider("c1 (N s/m)", 100.0, 600.0, "c1"),
+         widgets.Slider("k2 (kN/m)", 2.0, 12.0, {"k2": 1e3}),
+         widgets.Slider("c2 (N s/m)", 250.0, 1300.0, "c2"),
+         widgets.Slider("touchdown velocity (m/s)", 0.4, 1.0, vel)],
+        title="Liu-Nigg model", choice_label="shoe", t_show=0.1,
+        metrics=("impact peak (N)", "time of impact peak (ms)", "active peak (BW)"))
+
+
+@pytest.fixture(scope="module")
+def sim_url(sim_explorer, tmp_path_factory):
+    root = tmp_path_factory.mktemp("explorer")
+    (root / SIM_PAGE).write_text(
+        "<!doctype html><html><head><meta charset='utf-8'>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'></head><body>"
+        + sim_explorer.to_html(inline_js=True) + "</body></html>", encoding="utf-8")
+    handler = functools.partial(_QuietHandler, directory=str(root))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=5)
+
+
+def _open_sim(browser, url, width=1366):
+    p = _Page(browser, url)
+    p.page.set_viewport_size({"width": width, "height": 900})
+    p.page.goto(f"{url}/{SIM_PAGE}", wait_until="load")
+    p.page.wait_for_selector("div.rie-root[data-rie-mounted='1']", state="attached")
+    return p
+
+
+def _last(page):
+    return page.evaluate(
+        "() => { const r = document.querySelector('div.rie-root').rieResult();"
+        " return {values: r.values, ok: r.run.ok, choice: r.choice,"
+        " ms: parseFloat(document.querySelector('div.rie-root').getAttribute('data-rie-ms')),"
+        " sliders: Array.from(document.querySelectorAll('input.rie-slider')).map(e => e.value)}; }")
+
+
+def test_simulating_explorer_agrees_with_python_and_is_fast(browser, sim_url, sim_explorer):
+    """Random slider positions: the page's impact peak and its time equal
+    runimpact.simulate's to 1e-6 relative, and each update takes <= 50 ms."""
+    p = _open_sim(browser, sim_url)
+    page = p.page
+    rng = _np.random.default_rng(12)
+    sliders = page.locator("input.rie-slider")
+    n = sliders.count()
+    assert n == len(sim_explorer.sliders)
+    # A first move warms up the page's JIT compiler; it is not timed.
+    sliders.nth(0).evaluate("el => { el.value = '5'; el.dispatchEvent(new Event('input')); }")
+    times = []
+    compared = 0
+    for trial in range(6):
+        choice = int(rng.integers(2))
+        page.locator("select.rie-select").select_option(str(choice))
+        for i in range(n):
+            s = sim_explorer.sliders[i]
+            v = float(rng.uniform(s.lo, s.hi))
+            sliders.nth(i).evaluate(
+                "(el, v) => { el.value = String(v); el.dispatchEvent(new Event('input')); }", v)
+            times.append(_last(page)["ms"])
+        got = _last(page)
+        assert got["ok"] and got["choice"] == choice
+        values = [float(v) for v in got["sliders"]]
+        want = sim_explorer.run(list(sim_explorer.models)[choice], values)["metrics"]
+        js = dict(zip(sim_explorer.metric_names, got["values"]))
+        for name in ("impact peak (N)", "time of impact peak (ms)", "active peak (BW)"):
+            if want[name] is None:
+                assert js[name] is None, (name, values)
+            else:
+                assert js[name] == pytest.approx(want[name], rel=1e-6), (name, choice, values)
+                compared += 1
+    assert compared >= 12
+    assert max(times) <= UPDATE_BUDGET_MS, f"updates took {sorted(times)[-3:]} ms"
+    assert p.errors == [] and p.external == [] and p.failed == []
+    p.close()
+
+
+def test_simulating_explorer_at_390_px_and_by_keyboard(browser, sim_url):
+    p = _open_sim(browser, sim_url, width=390)
+    page = p.page
+    root = page.locator("div.rie-root").first
+    # Nothing sticks out of the screen, and every slider is wide enough to drag.
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= 390
+    for i in range(page.locator("input.rie-slider").count()):
+        box = page.locator("input.rie-slider").nth(i).bounding_box()
+        assert box["width"] >= 200 and box["height"] >= 20, box
+    # Tick labels stay readable: the redrawn plot's 12-unit text is >= 10 px.
+    scale = page.evaluate(
+        "() => { const s = document.querySelector('svg.rie-plot');"
+        " return s.getBoundingClientRect().width / s.viewBox.baseVal.width; }")
+    assert 12 * scale >= 10
+    # The keyboard moves a slider (1 % of its range per arrow) and re-simulates.
+    slider = page.locator("input.rie-slider").first
+    before = float(slider.input_value())
+    updates = int(root.get_attribute("data-rie-updates"))
+    metric = page.locator("td.rie-metric").first.inner_text()
+    slider.focus()
+    page.keyboard.press("ArrowRight")
+    page.keyboard.press("ArrowRight")
+    assert float(slider.input_value()) == pytest.approx(before + 2 * 0.11, rel=1e-9)
+    assert int(root.get_attribute("data-rie-updates")) == updates + 2
+    assert page.locator("td.rie-metric").first.inner_text() != metric
+    assert page.locator("output.rie-value").first.inner_text() == \
+        page.evaluate("v => window.runimpactExplorer.format(v)", float(slider.input_value()))
+    # Tab reaches the next control; the dropdown answers the arrow keys.
+    page.locator("select.rie-select").focus()
+    page.keyboard.press("ArrowDown")
+    assert _last(page)["choice"] == 1
+    page.keyboard.press("Tab")
+    assert page.evaluate("() => document.activeElement.classList.contains('rie-slider')")
+    assert p.errors == []
+    p.close()
