@@ -263,7 +263,8 @@ def sim_explorer():
          widgets.Slider("c2 (N s/m)", 250.0, 1300.0, "c2"),
          widgets.Slider("touchdown velocity (m/s)", 0.4, 1.0, vel)],
         title="Liu-Nigg model", choice_label="shoe", t_show=0.1,
-        metrics=("impact peak (N)", "time of impact peak (ms)", "active peak (BW)"))
+        metrics=("impact peak (N)", "time of impact peak (ms)", "active peak (BW)",
+                 "max deceleration of m1 (g)", "loading rate 20-80 % (BW/s)"))
 
 
 @pytest.fixture(scope="module")
@@ -328,13 +329,13 @@ def test_simulating_explorer_agrees_with_python_and_is_fast(browser, sim_url, si
         values = [float(v) for v in got["sliders"]]
         want = sim_explorer.run(list(sim_explorer.models)[choice], values)["metrics"]
         js = dict(zip(sim_explorer.metric_names, got["values"]))
-        for name in ("impact peak (N)", "time of impact peak (ms)", "active peak (BW)"):
+        for name in sim_explorer.metric_names:
             if want[name] is None:
                 assert js[name] is None, (name, values)
             else:
                 assert js[name] == pytest.approx(want[name], rel=1e-6), (name, choice, values)
                 compared += 1
-    assert compared >= 12
+    assert compared >= 24
     assert max(times) <= UPDATE_BUDGET_MS, f"updates took {sorted(times)[-3:]} ms"
     assert p.errors == [] and p.external == [] and p.failed == []
     p.close()

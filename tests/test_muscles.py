@@ -252,3 +252,17 @@ def test_other_bad_inputs_are_named():
         mu.joint_torques({"soleus": -5.0})
     with pytest.raises(ValueError, match="leaves the SEC slack"):
         mu.isometric_equilibrium(P, 0.2)
+
+
+def test_moment_arms_stay_bounded_where_a_conditional_point_switches():
+    """Vasti and rectus femoris gain a femoral point at -1.42 / -1.46 rad of knee angle."""
+    k = np.linspace(-2.0, 0.0, 4001)
+    for name in ("vasti", "rectus_femoris"):
+        r = mu.moment_arms(name, 0.35, k, 0.0)["knee_angle"]
+        assert np.all((r > 0.015) & (r < 0.06)), name
+    h = np.linspace(-0.5, 1.5, 4001)
+    r = mu.moment_arms("iliopsoas", h, -0.2, 0.0)["hip_flexion"]
+    assert np.all((r > 0.02) & (r < 0.06))
+    # away from a switch the moment arm is the slope of the length
+    l1, l2 = mu.path_length("vasti", 0.35, -0.50, 0.0), mu.path_length("vasti", 0.35, -0.49, 0.0)
+    assert mu.moment_arms("vasti", 0.35, -0.495, 0.0)["knee_angle"] == pytest.approx(-(l2 - l1) / 0.01, rel=1e-4)

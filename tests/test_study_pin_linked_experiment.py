@@ -90,14 +90,16 @@ def test_stored_fits_belong_to_this_truth_and_reproduce(truth, stored):
         assert [row["seed"] for row in rows] == list(pk.FIT_SETTINGS["seeds"])
         best = pk.best_row(rows)
         now = pk.evaluate_row(best, target, rigid, init)
-        assert now["objective"] == pytest.approx(best["objective"], rel=1e-9), cond
-        assert now["d_vertical"] == pytest.approx(best["d_vertical"], rel=1e-9), cond
+        # to the study's own tolerance (designed_experiment): the truth and the fits are simulated
+        # again, and builds on other machines agree to about 1e-7, not to the last digit
+        assert now["objective"] == pytest.approx(best["objective"], rel=1e-6), cond
+        assert now["d_vertical"] == pytest.approx(best["d_vertical"], rel=1e-6), cond
         assert best["n_failed"] < 0.05 * best["nfev"]
         lim = mt.FOOT_LIMITS[cond]
         assert best["limit"] == lim
     wob = pk.best_row(stored["wobbling"])
     now = pk.evaluate_row(wob, target, r.model, init)
-    assert now["objective"] == pytest.approx(wob["objective"], rel=1e-9)
+    assert now["objective"] == pytest.approx(wob["objective"], rel=1e-6)
     # a changed target is refused by name
     other = mt.StanceTarget(target.t, target.grf_x, 1.01 * target.grf_z, name=target.name)
     with pytest.raises(ValueError, match="another target: .*peak_fz"):
@@ -136,13 +138,42 @@ def test_the_wobbling_model_recovers_the_truth(stored):
     assert set(bad) <= {"k8_shank"}, bad
 
 
-def test_claim_decisions_on_the_stored_fits(stored):
+@pytest.fixture(scope="module")
+def joint_loads(truth, stored):
+    target, r = truth
+    return pk.designed_joint_loads(stored, target, r, pk.truth_initial())
+
+
+def test_claim_decisions_on_the_stored_fits(stored, joint_loads):
     o = pk.ordering_decision(stored["rigid"])
-    il = pk.internal_loading_decision(stored["rigid"], stored["wobbling"])
+    il = pk.internal_loading_decision(stored["rigid"], stored["wobbling"], joint_loads)
     assert o["value"] == (o["ordered"] and o["hits_limit"] and o["needs_more_than_40mm"])
     assert o["margin"] >= pk.ORDER_MARGIN
     assert il["threshold"] == pytest.approx(15.2)
-    assert il["value"] == (il["rigid_20mm"] > il["threshold"] >= il["compliant_20mm"])
+    assert il["value"] == (il["rigid_20mm"] > il["threshold"] >= il["compliant_20mm"]
+                           and il["joint_load_difference"] > il["threshold"])
+    assert il["joint_load_condition"] == min(pk.CONDITIONS, key=lambda c: pk.best_row(stored["rigid"][c])["objective"])
+
+
+def test_joint_loads_of_the_rigid_fits_against_the_truth(truth, stored, joint_loads):
+    target, r = truth
+    # the truth against itself: no difference; the rigid fits' loads differ, more than their GRF
+    same = pk.joint_load_difference(r, r)
+    assert same["largest"] == 0.0 and same["grf_rms"] == 0.0
+    for c in pk.CONDITIONS:
+        d = joint_loads[c]
+        assert set(d["rms"]) == set(pk.JOINTS)
+        assert d["objective"] == pytest.approx(pk.best_row(stored["rigid"][c])["objective"])
+        assert d["largest"] == max(d["rms"].values()) > 0.0
+        # the reference peaks are the truth's own (hip < knee < ankle: less mass below)
+        for j in pk.JOINTS:
+            assert d["peak_reference"][j] == pytest.approx(np.hypot(*r.joints[j].force.T).max())
+    # Found, not expected: the rigid model matching the GRF to about 9 % gets the hip's reaction
+    # force wrong by about 22 % of its peak (the wobbling masses of thigh and shank carry load)
+    best = joint_loads[joint_loads["best"]]
+    assert best["largest"] > best["grf_rms"]
+    with pytest.raises(ValueError, match="joint 'elbow'"):
+        pk.joint_load_difference(r, r, joints=("elbow",))
 
 
 def _rows(j20, j40, jun, d20=0.020, dun=0.045, spread=0.0):
@@ -159,20 +190,27 @@ def test_the_decisions_can_go_either_way():
     assert not pk.ordering_decision(_rows(12.05, 12.0, 11.95))["value"]      # within the margin
     assert not pk.ordering_decision(_rows(45.0, 18.0, 12.0, spread=7.0))["value"]
     rig = _rows(44.0, 18.0, 12.0)
-    assert pk.internal_loading_decision(rig, [{"objective": 1.0}])["value"]
-    assert not pk.internal_loading_decision(rig, [{"objective": 20.0}])["value"]
-    assert not pk.internal_loading_decision(_rows(9.0, 9.0, 9.0), [{"objective": 1.0}])["value"]
+    wrong, right = {"best": "unrestricted", "unrestricted": {"largest": 30.0}}, \
+        {"best": "unrestricted", "unrestricted": {"largest": 5.0}}
+    assert pk.internal_loading_decision(rig, [{"objective": 1.0}], wrong)["value"]
+    assert not pk.internal_loading_decision(rig, [{"objective": 1.0}], right)["value"]   # loads right
+    assert not pk.internal_loading_decision(rig, [{"objective": 20.0}], wrong)["value"]
+    assert not pk.internal_loading_decision(_rows(9.0, 9.0, 9.0), [{"objective": 1.0}], wrong)["value"]
 
 
-def test_scorecard_entries_say_it_is_a_designed_experiment(stored):
-    entries = {e.id: e for e in scorecard.compute([pk.ORDERING_ID, pk.INTERNAL_LOADING_ID])}
+def test_designed_outcomes_say_it_is_a_designed_experiment(stored, joint_loads):
+    out = pk.designed_experiment()
     o = pk.ordering_decision(stored["rigid"])
-    il = pk.internal_loading_decision(stored["rigid"], stored["wobbling"])
+    il = pk.internal_loading_decision(stored["rigid"], stored["wobbling"], joint_loads)
     for tid, dec in ((pk.ORDERING_ID, o), (pk.INTERNAL_LOADING_ID, il)):
-        e = entries[tid]
-        assert e.status == ("claim-holds" if dec["value"] else "claim-fails"), e.note
-        assert e.chapter == "pin-linked" and "DESIGNED EXPERIMENT" in e.note
-        assert "not triple-jump data" in e.note
+        assert out[tid].value is dec["value"]
+        assert "DESIGNED EXPERIMENT" in out[tid].note and "not triple-jump data" in out[tid].note
+        assert "Holds on the designed experiment" in out[tid].note
+    assert "joint reaction forces" in out[pk.INTERNAL_LOADING_ID].note
+    # the scorecard rows are the combined decisions (runner and designed experiment:
+    # tests/test_study_pin_linked_runner.py)
+    for tid in (pk.ORDERING_ID, pk.INTERNAL_LOADING_ID):
+        assert scorecard.REGISTRY[tid].name.endswith("pin_linked.claims")
 
 
 def test_broken_stored_fits_are_an_error(stored, tmp_path, monkeypatch):

@@ -139,21 +139,28 @@ def test_reduced_check(runner, stored):
 
 @needs_rbds
 def test_held_out_and_tables(runner, stored):
-    held = pl.held_out_evaluation(runner, stored)
-    for kind in ("rigid", "wobbling"):
-        for lim in pl.CONDITIONS:
-            rows = held[kind][lim]
-            assert [r["k"] for r in rows] == list(pl.RUNNER_SPLIT["held_out"])
-            assert all(np.isfinite(r["objective"]) for r in rows)
+    held = [pl.held_out_evaluation(runner, stored, velocities=v) for v in ("measured", "corrected")]
+    for h in held:
+        for kind in ("rigid", "wobbling"):
+            for lim in pl.CONDITIONS:
+                rows = h[kind][lim]
+                assert [r["k"] for r in rows] == list(pl.RUNNER_SPLIT["held_out"])
+                assert all(np.isfinite(r["objective"]) for r in rows)
+    with pytest.raises(ValueError, match="velocities"):
+        pl.held_out_evaluation(runner, stored, velocities="fitted")
     tb = pl.runner_tables(stored, held)
     n_train = 2 * 3 * len(stored["stances"])
     n_held = 2 * 3 * len(pl.RUNNER_SPLIT["held_out"])
-    assert len(tb["table1"]) == len(tb["table2"]) == n_train + 2 * n_held   # measured and fitted velocities
-    for row in tb["table1"][:n_train]:
+    assert len(tb["table1"]) == len(tb["table2"]) == n_train + 3 * n_held   # measured, corrected, fitted
+    assert {r[1] for r in tb["table1"]} == set(pl.RUNNER_SETS)
+    for row in tb["table1"]:
         comps, total = row[4:10], row[10]
         assert total == pytest.approx(pl.phase_score(*comps), rel=1e-9)   # Table 1's formula
+    assert len(tb["coefficients"]) == len(tb["seeds"]) == n_train
+    for kind, _, lim, objs in tb["seeds"]:
+        assert len(objs) == len(stored["settings"][kind]["seeds"]) == 2
     summ = pl.runner_summary(stored, held)
-    assert set(summ["wobbling"]) == {"training", "held-out", "held-out, v fitted"}
+    assert set(summ["wobbling"]) == set(pl.RUNNER_SETS)
     # the stored held-out fits use the best training coefficients, and fit only the velocities
     for kind in ("rigid", "wobbling"):
         for lim in pl.CONDITIONS:
@@ -162,6 +169,99 @@ def test_held_out_and_tables(runner, stored):
             for r in stored["held_out"][kind][lim]:
                 assert r["fixed"] == params
                 assert set(r["free"]) == {"com_velocity.x", "com_velocity.z", "u0.angle"}
+            # the correction is what the source fit changed in its own measured velocities
+            dv = pl.velocity_correction(stored, kind, lim)
+            st = next(x for x in stored["stances"] if x["k"] == src)
+            best = pl.best_row(st[kind][lim])
+            assert dv["com_velocity.x"] + st["initial"]["com_velocity"][0] == pytest.approx(
+                best["params"]["com_velocity.x"])
+
+
+def test_impulse_velocity_of_a_known_motion():
+    # a periodic COM velocity with zero mean: vz = A cos(w t), vx_lab = B cos(w t) + C sin(w t)
+    m, g, T, speed = 70.0, 9.81, 0.35, 3.5
+    t = np.linspace(0.0, T, 1051)
+    w = 2 * np.pi / T
+    A, B, C = -0.8, 0.05, 0.02
+    fz = m * (g - A * w * np.sin(w * t))
+    fx = m * (-B * w * np.sin(w * t) + C * w * np.cos(w * t))
+    vx, vz = pl.impulse_velocity(t, fx, fz, 0.0, T, m, speed)
+    assert vz == pytest.approx(A, abs=1e-4) and vx == pytest.approx(speed + B, abs=1e-4)
+    # a body weight that is not the mass's (a force plate offset) changes nothing: the mean is removed
+    vx2, vz2 = pl.impulse_velocity(t, fx + 30.0, fz + 30.0, 0.0, T, m, speed)
+    assert (vx2, vz2) == pytest.approx((vx, vz), abs=1e-9)
+    with pytest.raises(ValueError, match="mass"):
+        pl.impulse_velocity(t, fx, fz, 0.0, T, 0.0, speed)
+    with pytest.raises(ValueError, match="force samples"):
+        pl.impulse_velocity(t, fx, fz, 0.0, 0.002, m, speed)
+
+
+@needs_rbds
+def test_touchdown_velocity_from_the_impulse(runner):
+    model, target, initial = pl.runner_stance(runner, 0)
+    vx, vz = initial["com_velocity"]
+    px, pz = initial["pelvis_velocity"]
+    # the whole body lands moving forward at about the belt speed and downward
+    assert abs(vx - runner.speed) < 0.15 and -1.0 < vz < -0.5
+    assert (vx, vz) != (px, pz)
+    # the stored fits were made from these measured velocities
+    stored = pl.runner_fits()
+    assert stored["stances"][0]["initial"]["com_velocity"] == pytest.approx([vx, vz], rel=1e-12)
+
+
+@needs_rbds
+def test_runner_joint_loads(runner, stored):
+    jl = pl.runner_joint_loads(runner, stored)
+    assert [r["k"] for r in jl["stances"]] == list(pl.RUNNER_SPLIT["training"])
+    for now, kept in zip(jl["stances"], stored["joint_loads"]["stances"]):
+        assert now["largest"] == pytest.approx(kept["largest"], rel=1e-6)
+        assert now["largest"] == max(now["rms"].values()) and now["grf_rms"] > 0
+
+
+def _stored(j, d20=0.020, dun=0.045, spread=0.0, jl=20.0):
+    """Fake stored runner fits: objectives j[kind][limit], two seeds a row."""
+    def rows(o, d):
+        return [{"objective": o, "d_vertical": d, "d_horizontal": 0.01},
+                {"objective": o + spread, "d_vertical": d, "d_horizontal": 0.01}]
+    d = {"20 mm": d20, "40 mm": 0.039, "unrestricted": dun}
+    st = {kind: {c: rows(j[kind][i], d[c]) for i, c in enumerate(pl.CONDITIONS)} for kind in ("rigid", "wobbling")}
+    stored = {"stances": [st, st, st]}
+    loads = {"stances": [{"largest": jl, "grf_rms": 5.0}] * 3}
+    return stored, loads
+
+
+def test_runner_decisions_can_go_either_way():
+    allen = {"rigid": (45.0, 18.0, 12.0), "wobbling": (44.0, 16.0, 12.0)}
+    s, jl = _stored(allen)
+    assert pl.runner_ordering_decision(s)["value"]
+    assert pl.runner_internal_loading_decision(s, jl)["value"]
+    assert not pl.runner_ordering_decision(_stored(allen, dun=0.030)[0])["value"]
+    assert not pl.runner_ordering_decision(_stored(allen, d20=0.012)[0])["value"]
+    assert not pl.runner_ordering_decision(_stored(allen, spread=7.0)[0])["value"]
+    s, jl = _stored(allen, jl=5.0)                     # the GRF fixes the joint loads
+    assert not pl.runner_internal_loading_decision(s, jl)["value"]
+    s, jl = _stored({"rigid": (45.0, 18.0, 12.0), "wobbling": (14.0, 13.0, 12.0)})   # matches at 20 mm
+    assert not pl.runner_internal_loading_decision(s, jl)["value"]
+    s, jl = _stored({"rigid": (45.0, 30.0, 25.0), "wobbling": (44.0, 30.0, 25.0)})   # no match at all
+    assert not pl.runner_internal_loading_decision(s, jl)["value"]
+
+
+@needs_rbds
+def test_claims_combine_the_runner_and_the_designed_experiment(runner, stored):
+    rc = pl.runner_claims(runner, stored)
+    des = pl.designed_experiment()
+    entries = {e.id: e for e in scorecard.compute([pl.ORDERING_ID, pl.INTERNAL_LOADING_ID])}
+    for tid, key in ((pl.ORDERING_ID, "ordering"), (pl.INTERNAL_LOADING_ID, "internal_loading")):
+        e = entries[tid]
+        both = rc[key]["value"] and des[tid].value
+        assert e.status == ("claim-holds" if both else "claim-fails"), e.note
+        assert "REAL RUNNER" in e.note and "RBDS008" in e.note and "DESIGNED EXPERIMENT" in e.note
+        assert "Holds on the runner" in e.note and "Holds on the designed experiment" in e.note
+        assert "Verdict" in e.note
+    assert "joint reaction forces" in entries[pl.INTERNAL_LOADING_ID].note
+    # without the runner's data: the stored values and stored joint loads, said so
+    off = pl.runner_claims(None, stored)
+    assert off["ordering"] == rc["ordering"] and not off["checked"]
 
 
 @needs_rbds
@@ -172,4 +272,4 @@ def test_scorecard_entries_differ():
         assert e.status == "differs", e.note
         assert len(e.reproduced) == n and all(np.isfinite(e.reproduced))
         assert "not the triple-jump" in e.note and "RBDS008" in e.note
-    assert "held-out" in entries[pl.OBJECTIVE_ID].note
+    assert "held-out" in entries[pl.OBJECTIVE_ID].note and "corrected" in entries[pl.OBJECTIVE_ID].note

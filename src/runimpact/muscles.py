@@ -946,7 +946,11 @@ def path_length(muscle: str, hip=0.0, knee=0.0, ankle=0.0, scale: float = 1.0):
     m = _muscle_name(muscle)
     h, k, a = _angles(hip, knee, ankle)
     sc = checks.positive("scale", scale)
-    coords = {"hip_flexion": h, "knee_angle": k, "ankle_angle": a}
+    return _out(_path_length(muscle, m, h, k, a, sc, {"hip_flexion": h, "knee_angle": k, "ankle_angle": a}))
+
+
+def _path_length(muscle, m, h, k, a, sc, coords):
+    """Path length with the conditional points' activity decided by the angles ``coords``."""
     pts, active = [], []
     for p in m.points:
         if p.knots is not None:
@@ -965,7 +969,7 @@ def path_length(muscle: str, hip=0.0, knee=0.0, ankle=0.0, scale: float = 1.0):
         d = np.sqrt(np.sum((pt - prev) ** 2, axis=0))
         total = total + np.where(on, d, 0.0)
         prev = np.where(on, pt, prev)
-    return _out(total)
+    return total
 
 
 #: Step of the central differences of :func:`moment_arms` [rad].
@@ -975,9 +979,12 @@ MOMENT_ARM_STEP = 1e-6
 def moment_arms(muscle: str, hip=0.0, knee=0.0, ankle=0.0, scale: float = 1.0) -> dict:
     """Moment arms ``r_j = -dL_m/dq_j`` of a muscle about the hip, knee and ankle [m].
 
-    Central differences of :func:`path_length` with a step of
-    :data:`MOMENT_ARM_STEP`; a muscle that does not cross a joint has
-    ``r = 0`` there exactly.
+    Central differences of the path length with a step of
+    :data:`MOMENT_ARM_STEP`, with the conditional path points held to the
+    ones active at the given angles (the derivative of the path the muscle
+    has there; a difference across a point's switching angle would measure
+    the jump of the length, not a moment arm).  A muscle that does not
+    cross a joint has ``r = 0`` there exactly.
 
     Parameters
     ----------
@@ -991,8 +998,10 @@ def moment_arms(muscle: str, hip=0.0, knee=0.0, ankle=0.0, scale: float = 1.0) -
         [m]: a tension F adds ``F r_j`` [N m] to the torque about joint j (on
         the distal segment, counter-clockwise positive).
     """
-    _muscle_name(muscle)
+    m = _muscle_name(muscle)
     h, k, a = _angles(hip, knee, ankle)
+    sc = checks.positive("scale", scale)
+    at = {"hip_flexion": h, "knee_angle": k, "ankle_angle": a}
     crosses = _crosses(muscle)
     step = MOMENT_ARM_STEP
     out = {}
@@ -1004,8 +1013,8 @@ def moment_arms(muscle: str, hip=0.0, knee=0.0, ankle=0.0, scale: float = 1.0) -
         qp, qm = list(q), list(q)
         qp[j] = q[j] + step
         qm[j] = q[j] - step
-        lp = np.asarray(path_length(muscle, *qp, scale=scale))
-        lm = np.asarray(path_length(muscle, *qm, scale=scale))
+        lp = _path_length(muscle, m, *qp, sc, at)
+        lm = _path_length(muscle, m, *qm, sc, at)
         out[name] = _out(-(lp - lm) / (2 * step))
     return out
 

@@ -20,6 +20,17 @@ the statement of what should hold.
 
 :func:`tolerance_text` renders a tolerance the way checks and statements
 print it.
+
+Exercises in a notebook
+-----------------------
+A chapter writes an exercise in sphinx-exercise's form: a Markdown cell with
+``::::{exercise}`` and ``:label: <chapter>-exN`` (the statement, with the
+answer's name, unit and tolerance), a placeholder code cell (``name = None``),
+the solution between ``::::{solution-start} <label>`` and
+``::::{solution-end}`` (prose, and code cells tagged ``solution``, which the
+collapsed solution holds with their output), and the check cells.
+:func:`exercises_of` finds them; :func:`student_notebook` removes every
+solution (the notebook a student downloads, and the assignment pack's).
 """
 
 from __future__ import annotations
@@ -30,7 +41,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CheckFailed", "NotAnswered", "check", "check_that", "tolerance_text"]
+__all__ = ["CheckFailed", "NotAnswered", "check", "check_that", "tolerance_text",
+           "student_notebook", "exercises_of"]
 
 
 class CheckFailed(AssertionError):
@@ -230,3 +242,122 @@ def check_that(condition: Any, message: str) -> None:
     if not ok:
         raise CheckFailed(f"not yet: {message}")
     print(f"✓ {message}")
+
+
+# ---------------------------------------------------------------------------
+# exercises in a notebook
+# ---------------------------------------------------------------------------
+
+import re as _re
+
+_EXERCISE = _re.compile(r"^(:{3,})\{exercise\}[^\n]*\n(?::[a-z-]+:[^\n]*\n)*?:label:\s*(\S+)", _re.M)
+_SOL_START = _re.compile(r"^(:{3,})\{solution-start\}\s*(\S+)", _re.M)
+_SOL_END = _re.compile(r"^(:{3,})\{solution-end\}", _re.M)
+_OLD_SOLUTION = _re.compile(
+    r"^(?P<fence>:{3,})\{(?:admonition|dropdown)\} Solution[^\n]*\n(?:.*?\n)??^(?P=fence)[ \t]*$\n?",
+    _re.M | _re.S)
+
+
+def _src(cell) -> str:
+    s = cell.get("source", "")
+    return "".join(s) if isinstance(s, list) else s
+
+
+def _tags(cell) -> list:
+    return list(cell.get("metadata", {}).get("tags", []))
+
+
+def exercises_of(nb: dict) -> list[dict]:
+    """The exercises of a notebook in sphinx-exercise's form.
+
+    Parameters
+    ----------
+    nb : dict
+        The notebook (nbformat 4 JSON as a dict).
+
+    Returns
+    -------
+    list of dict
+        One per exercise, in order: ``label``, ``statement`` (cell index),
+        ``solution`` (indices of the cells from ``solution-start`` to
+        ``solution-end``, inclusive), ``checks`` (indices of the code cells
+        after the solution, up to the next Markdown cell).
+
+    Raises
+    ------
+    ValueError
+        If a solution has no end, or names no exercise of the notebook.
+    """
+    cells = nb["cells"]
+    found: list[dict] = []
+    by_label: dict[str, dict] = {}
+    i = 0
+    while i < len(cells):
+        c = cells[i]
+        text = _src(c) if c["cell_type"] == "markdown" else ""
+        m = _EXERCISE.search(text)
+        if m:
+            ex = {"label": m.group(2), "statement": i, "solution": [], "checks": []}
+            found.append(ex)
+            by_label[ex["label"]] = ex
+        s = _SOL_START.search(text)
+        if s:
+            label = s.group(2)
+            if label not in by_label:
+                raise ValueError(f"cell {i}: solution-start {label!r} names no exercise above it")
+            j = i
+            while j < len(cells) and not (cells[j]["cell_type"] == "markdown"
+                                          and _SOL_END.search(_src(cells[j]))):
+                j += 1
+            if j == len(cells):
+                raise ValueError(f"cell {i}: solution of {label!r} has no solution-end")
+            by_label[label]["solution"] = list(range(i, j + 1))
+            k = j + 1
+            while k < len(cells) and cells[k]["cell_type"] == "code":
+                by_label[label]["checks"].append(k)
+                k += 1
+            i = j + 1
+            continue
+        i += 1
+    return found
+
+
+def student_notebook(nb: dict) -> dict:
+    """A copy of ``nb`` without solutions: what a student downloads.
+
+    Removes the cells from each ``solution-start`` to its ``solution-end``
+    (the solution's prose and code), every other code cell tagged
+    ``solution``, and Markdown solution dropdowns of the older form
+    (``:::{admonition} Solution``).  Outputs are cleared.  Everything else,
+    the statements, the placeholder cells and the checks, is kept.
+
+    Parameters
+    ----------
+    nb : dict
+        The notebook (nbformat 4 JSON as a dict); not changed.
+
+    Returns
+    -------
+    dict
+    """
+    import copy
+
+    out = copy.deepcopy(nb)
+    drop: set[int] = set()
+    for ex in exercises_of(out):
+        drop.update(ex["solution"])
+    cells = []
+    for i, c in enumerate(out["cells"]):
+        if i in drop or (c["cell_type"] == "code" and "solution" in _tags(c)):
+            continue
+        if c["cell_type"] == "markdown":
+            text = _OLD_SOLUTION.sub("", _src(c))
+            if not text.strip():
+                continue
+            c["source"] = text
+        else:
+            c["outputs"] = []
+            c["execution_count"] = None
+        cells.append(c)
+    out["cells"] = cells
+    return out

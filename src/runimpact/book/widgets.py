@@ -1032,6 +1032,8 @@ SIM_METRICS = {
     "max loading rate (BW/s)": "metrics.loading_rate_max / body weight",
     "loading rate 20-80 % (BW/s)": "metrics.loading_rate_20_80 / body weight",
     "max displacement (mm)": "largest downward displacement of the first body",
+    "max deceleration of m1 (g)": "largest upward acceleration of the first body / 9.81 m/s^2",
+    "GRF at touchdown (BW)": "GRF at t = 0 / body weight",
 }
 
 
@@ -1100,11 +1102,14 @@ def _model_values(model) -> dict[str, float]:
     return {k: (math.nan if v is None else float(v)) for k, v in model.params.items()}
 
 
-def _sim_metric_values(t, grf, takeoffs, x1, bw, rule) -> dict[str, float | None]:
+def _sim_metric_values(t, grf, takeoffs, x1, a1, bw, rule) -> dict[str, float | None]:
     """The :data:`SIM_METRICS` of one run (None where undefined)."""
     from .. import metrics as mt
+    from ..constants import G
 
     out: dict[str, float | None] = dict.fromkeys(SIM_METRICS)
+    out["max deceleration of m1 (g)"] = float(np.max(-np.asarray(a1))) / G
+    out["GRF at touchdown (BW)"] = float(grf[0]) / bw
     out["peak force (N)"] = float(np.max(grf))
     out["peak force (BW)"] = float(np.max(grf)) / bw
     out["contact time (ms)"] = 1e3 * takeoffs[0] if takeoffs else None
@@ -1184,6 +1189,27 @@ class SimulationExplorer:
                 s.default = d
             self.defaults.append(s.default)
 
+    # -- dropdowns: one per component of the models' keys ----------------------
+    def _parts(self, key) -> tuple[str, ...]:
+        return tuple(str(k) for k in key) if isinstance(key, tuple) else (str(key),)
+
+    def _dropdowns(self) -> list[dict]:
+        """Label, options and default option of each dropdown (none for one model)."""
+        if len(self.models) == 1:
+            return []
+        keys = [self._parts(k) for k in self.models]
+        labels = self.choice_label if isinstance(self.choice_label, tuple) else (self.choice_label,)
+        default = self._parts(self.default_choice)
+        out = []
+        for d, label in enumerate(labels):
+            options = list(dict.fromkeys(k[d] for k in keys))
+            out.append({"label": label, "options": options, "default": options.index(default[d])})
+        return out
+
+    def _combo(self, key) -> list[int]:
+        parts = self._parts(key)
+        return [dd["options"].index(parts[d]) for d, dd in enumerate(self._dropdowns())]
+
     # -- Python side: the same simulation and metrics ------------------------
     def params_for(self, choice: str | None = None, values: Sequence[float] | None = None
                    ) -> dict[str, float]:
@@ -1222,7 +1248,8 @@ class SimulationExplorer:
         for label, out in self.curves.items():
             y = res.grf if out == "grf" else res.forces[out]
             curves[label] = np.asarray(y) / scale
-        mets = _sim_metric_values(res.t, res.grf, res.takeoffs, res.x[:, 0], bw, self.rule)
+        mets = _sim_metric_values(res.t, res.grf, res.takeoffs, res.x[:, 0], res.a[:, 0], bw,
+                                  self.rule)
         return {"t": res.t, "result": res, "curves": curves, "body_weight": bw,
                 "metrics": {n: mets[n] for n in self.metric_names}}
 
@@ -1238,7 +1265,8 @@ class SimulationExplorer:
                              "params": [[n, f, o] for n, (f, o) in s.params.items()]})
         return {
             "v": 2, "mode": "sim", "title": self.title, "xLabel": self.x_label,
-            "yLabel": self.y_label, "choiceLabel": self.choice_label, "choices": choices,
+            "yLabel": self.y_label, "dropdowns": self._dropdowns(),
+            "combos": [self._combo(c) for c in choices],
             "defaultChoice": choices.index(self.default_choice), "models": model_keys,
             "overrides": [{k: v for k, v in self._values[c].items() if math.isfinite(v)}
                           for c in choices],
@@ -1294,14 +1322,14 @@ class SimulationExplorer:
         html.append(f"<style>{_CSS}</style>")
         html.append(f'<p class="rie-title">{escape(self.title)}</p>')
         html.append('<div class="rie-controls">')
-        if len(self.models) > 1:
-            cid = f"{root_id}-choice"
+        for di, dd in enumerate(self._dropdowns()):
+            cid = f"{root_id}-d{di}"
             opts = "".join(
-                f'<option value="{i}"{" selected" if c == self.default_choice else ""}>'
-                f"{escape(c)}</option>" for i, c in enumerate(self.models))
-            html.append(f'<label for="{cid}">{escape(self.choice_label)}</label>'
-                        f'<select class="rie-select" id="{cid}" disabled>{opts}</select>'
-                        '<span class="rie-spacer"></span>')
+                f'<option value="{i}"{" selected" if i == dd["default"] else ""}>'
+                f"{escape(o)}</option>" for i, o in enumerate(dd["options"]))
+            html.append(f'<label for="{cid}">{escape(dd["label"])}</label>'
+                        f'<select class="rie-select" id="{cid}" data-dropdown="{di}" disabled>'
+                        f'{opts}</select><span class="rie-spacer"></span>')
         for ci, (s, d) in enumerate(zip(self.sliders, self.defaults)):
             cid = f"{root_id}-c{ci}"
             text = escape(_fmt(d))
@@ -1368,8 +1396,8 @@ def simulation_explorer(
     curves: Mapping[str, str] | None = None,
     metrics: Sequence[str] = ("impact peak (BW)", "time of impact peak (ms)",
                               "active peak (BW)", "contact time (ms)"),
-    choice_label: str = "model",
-    default_choice: str | None = None,
+    choice_label: str | tuple = "model",
+    default_choice: str | tuple | None = None,
     y_unit: str = "BW",
     x_label: str = "time from touchdown (ms)",
     y_label: str | None = None,
@@ -1393,10 +1421,11 @@ def simulation_explorer(
 
     Parameters
     ----------
-    models : model or mapping of str to model
+    models : model or mapping of str (or tuple of str) to model
         One model, or the options of a dropdown (e.g. ``{"hard shoe": ...,
-        "soft shoe": ...}``); every slider's parameters must belong to every
-        model.
+        "soft shoe": ...}``), or of several dropdowns, keyed by tuples with
+        one option per dropdown (e.g. ``{("shoe 1", "soil 1"): ...}``);
+        every slider's parameters must belong to every model.
     sliders : sequence of Slider
         Continuous controls.
     title : str
@@ -1405,9 +1434,9 @@ def simulation_explorer(
         Curve label -> model output (default ``{"vertical GRF": "grf"}``).
     metrics : sequence of str
         Names from :data:`SIM_METRICS` to tabulate.
-    choice_label : str
-        Label of the dropdown.
-    default_choice : str, optional
+    choice_label : str or tuple of str
+        Label of the dropdown (a tuple: of each dropdown).
+    default_choice : str or tuple of str, optional
         Initial option of the dropdown (default: the first).
     y_unit : {"BW", "N"}
         Curves in body weights or newtons.
@@ -1443,7 +1472,18 @@ def simulation_explorer(
     if not models:
         raise ValueError("models must hold at least one model")
     from ..simulate import _resolve_model
-    models = {str(k): _resolve_model(m) for k, m in models.items()}
+    models = {(tuple(str(p) for p in k) if isinstance(k, tuple) else str(k)): _resolve_model(m)
+              for k, m in models.items()}
+    if isinstance(default_choice, tuple):
+        default_choice = tuple(str(p) for p in default_choice)
+    if isinstance(choice_label, (tuple, list)):
+        choice_label = tuple(str(c) for c in choice_label)
+    n_parts = len(choice_label) if isinstance(choice_label, tuple) else 1
+    for key in models:
+        parts = key if isinstance(key, tuple) else (key,)
+        if len(parts) != n_parts:
+            raise ValueError(f"model key {key!r}: give one option per dropdown "
+                             f"{choice_label!r}")
     if default_choice is None:
         default_choice = next(iter(models))
     if default_choice not in models:
@@ -1476,7 +1516,8 @@ def simulation_explorer(
     if y_label is None:
         y_label = "vertical GRF (BW)" if y_unit == "BW" else "vertical GRF (N)"
     return SimulationExplorer(models, sliders, curves, metrics, title=str(title),
-                              choice_label=str(choice_label), default_choice=default_choice,
+                              choice_label=choice_label if isinstance(choice_label, tuple)
+                              else str(choice_label), default_choice=default_choice,
                               y_unit=y_unit, x_label=x_label, y_label=y_label, t_end=float(t_end),
                               t_show=None if t_show is None else float(t_show), rule=rule,
                               settings=settings, reference=refs, note=str(note))

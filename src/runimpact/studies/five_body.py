@@ -120,6 +120,7 @@ __all__ = [
     "LinkRow",
     "kb_link_study",
     "LyExplorer",
+    "comparison",
 ]
 
 #: Touchdown velocity of every mass, v0 [m/s] (not in the review: Nigg & Liu's 0.6 m/s assumed).
@@ -969,3 +970,57 @@ def _passive_shoe_dependent():
             f"Ly shoes 1-4 {100 * min(ly_effects):.0f}-{100 * max(ly_effects):.0f} % over the six soils "
             f"(criterion: >= {100 * STRONG_FOOTWEAR_EFFECT:.0f} % for every model; touchdown 0.6 m/s)")
     return {"review.claim.passive_shoe_dependent": Outcome(holds, note)}
+
+
+# ---------------------------------------------------------------------------
+# published vs reproduced
+# ---------------------------------------------------------------------------
+
+
+def comparison(v0: float = V0) -> list:
+    """The chapter's published-vs-reproduced rows (:class:`runimpact.book.report.ComparisonRow`).
+
+    The review prints the two five-body models' parameters and aims, and no
+    result of their simulations: every row says so, shows what the models
+    as printed give (:func:`ly_grid`, :func:`kb_table`, at the assumed
+    touchdown velocity ``v0`` [m/s]) and compares directions only.
+
+    Returns
+    -------
+    list of ComparisonRow
+    """
+    from ..book.report import ComparisonRow
+
+    grid = ly_grid(v0=v0)
+    kbt = kb_table(v0=v0)
+    soil_gain = grid.peak[:, -1] / grid.peak[:, 0] - 1
+    shoe_gain = grid.peak[-1, :] / grid.peak[0, :] - 1
+    peaks = kbt.column("peak_bw")
+    shoes = [k for k, f in enumerate(kbt.feet) if KB_KIND[f] == "shoe"]
+    comp = kbt.max_compression[shoes]
+    by_c6 = bool(np.all(np.diff(grid.peak, axis=0) > 0) and np.all(np.diff(grid.c6) > 0)
+                 and not np.all(np.diff(grid.k6) > 0))
+    return [
+        ComparisonRow("Ly et al.", "impact peak, loading rate, time to peak (24 conditions)",
+                      "not given (parameters only, Tables 2–3)",
+                      f"{np.nanmin(grid.peak_bw):.2f}–{np.nanmax(grid.peak_bw):.2f} BW, "
+                      f"{np.nanmin(grid.loading_rate_20_80_bw):.0f}–"
+                      f"{np.nanmax(grid.loading_rate_20_80_bw):.0f} BW/s, {np.nanmin(grid.time_ms):.1f}–"
+                      f"{np.nanmax(grid.time_ms):.1f} ms", "nothing to compare",
+                      f"v0 = {v0:g} m/s (assumed); units of k_s, k6, c6 inferred"),
+        ComparisonRow("Ly et al.", "effect of ground stiffness (model built to study it)",
+                      "not given", f"impact peak rises with k_s at every shoe, "
+                      f"{100 * soil_gain.min():+.0f} to {100 * soil_gain.max():+.0f} % from soil 1 to 6",
+                      "direction only", "magnitude not published"),
+        ComparisonRow("Ly et al.", "effect of the shoe (four shoes tested)", "not given",
+                      f"shoe 4 > 3 > 2 > 1 at every soil, {100 * shoe_gain.min():+.0f} to "
+                      f"{100 * shoe_gain.max():+.0f} %" + ("; ranked by c6, not k6" if by_c6 else ""),
+                      "nothing to compare", "magnitude not published"),
+        ComparisonRow("Klute & Berge", "impact force of feet and shoes", "not given",
+                      f"transients {np.nanmin(peaks):.2f}–{np.nanmax(peaks):.2f} BW; shoes compress "
+                      f"{1e3 * comp.min():.0f}–{1e3 * comp.max():.0f} mm", "nothing to compare",
+                      f"v0 = {v0:g} m/s (assumed); units of a and c inferred"),
+        ComparisonRow("passive models", "review 3: properties fixed whatever the footwear or ground",
+                      "stated", "the GRF changes with shoe and soil only through the contact elements",
+                      "holds by construction", ""),
+    ]

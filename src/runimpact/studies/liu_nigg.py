@@ -1469,7 +1469,7 @@ def _setup(condition: str) -> str:
     shoe, params = CONDITIONS[condition]
     m = ln_model(condition)
     vals = m.values()
-    text = (f"LN model as published (catalogue 'liu-nigg', {shoe} shoe b = {vals['b']:g}, "
+    text = (f"Four-body model of Liu & Nigg as published ({shoe} shoe b = {vals['b']:g}, "
             f"d = {vals['d']:g}; Liu & Nigg 2000 masses; touchdown {V0:g} m/s for all masses, "
             f"springs unstretched")
     if params:

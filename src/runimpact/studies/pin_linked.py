@@ -1209,7 +1209,7 @@ LIMIT_HIT = 0.0005
 ORDER_MARGIN = 0.1
 
 
-def foot_free(contacts=("h", "f"), *, horizontal: bool = True) -> dict:
+def foot_free(contacts=("h", "f"), *, horizontal: bool = True, bounds: Mapping | None = None) -> dict:
     """Free foot coefficients ``k1<x> ... k5<x>`` of each law suffix ``<x>`` with :data:`FOOT_BOUNDS`.
 
     Parameters
@@ -1219,9 +1219,12 @@ def foot_free(contacts=("h", "f"), *, horizontal: bool = True) -> dict:
         heel, ``f`` ball and toe).
     horizontal : bool
         Include ``k4``, ``k5`` (else the vertical ``k1``--``k3`` only).
+    bounds : mapping, optional
+        Role (``"k1"`` ... ``"k5"``) -> ``(low, high)`` [SI]; default :data:`FOOT_BOUNDS`.
     """
+    b = FOOT_BOUNDS if bounds is None else bounds
     roles = ("k1", "k2", "k3", "k4", "k5") if horizontal else ("k1", "k2", "k3")
-    return {f"{r}{c}": (*FOOT_BOUNDS[r], "log") for c in contacts for r in roles}
+    return {f"{r}{c}": (*b[r], "log") for c in contacts for r in roles}
 
 
 def velocity_free(initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
@@ -1233,22 +1236,27 @@ def velocity_free(initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
             "u0.angle": (w - spread[2], w + spread[2])}
 
 
-def rigid_free(initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
-    """Free set of the rigid fits: 10 foot coefficients and 3 touchdown velocities."""
-    return {**foot_free(), **velocity_free(initial, spread)}
+def rigid_free(initial: Mapping, spread=VELOCITY_SPREAD, *, foot_bounds: Mapping | None = None) -> dict:
+    """Free set of the rigid fits: 10 foot coefficients and 3 touchdown velocities.
+
+    ``foot_bounds``: as :func:`foot_free`'s ``bounds`` (default :data:`FOOT_BOUNDS`).
+    """
+    return {**foot_free(bounds=foot_bounds), **velocity_free(initial, spread)}
 
 
-def wobbling_free(model: _pl.PlanarModel, initial: Mapping, spread=VELOCITY_SPREAD) -> dict:
+def wobbling_free(model: _pl.PlanarModel, initial: Mapping, spread=VELOCITY_SPREAD, *,
+                  foot_bounds: Mapping | None = None, wobbling_bounds: Mapping | None = None) -> dict:
     """Free set of the recovery fit: vertical foot laws, every coupling, touchdown velocities.
 
     The horizontal foot coefficients stay at the model's values (the recovery
     fit asks whether the wobbling couplings are recovered; 15 free values
     keep it within two minutes).  The couplings' ranges follow from
-    :data:`WOBBLING_BOUNDS` and each wobbling mass.
+    :data:`WOBBLING_BOUNDS` (or ``wobbling_bounds``, same keys) and each
+    wobbling mass; ``foot_bounds`` as :func:`foot_free`'s ``bounds``.
     """
-    free = foot_free(horizontal=False)
-    (f0, f1), (z0, z1), amp = (WOBBLING_BOUNDS["frequency"], WOBBLING_BOUNDS["damping_ratio"],
-                               WOBBLING_BOUNDS["amplitude"])
+    free = foot_free(horizontal=False, bounds=foot_bounds)
+    wb = WOBBLING_BOUNDS if wobbling_bounds is None else wobbling_bounds
+    (f0, f1), (z0, z1), amp = wb["frequency"], wb["damping_ratio"], wb["amplitude"]
     for w in model.wobbling:
         k7_lo, k8_lo = _pl.AllenCoupling.coefficients(w.mass, f0, z0, amp)
         k7_hi, k8_hi = _pl.AllenCoupling.coefficients(w.mass, f1, z1, amp)
@@ -1286,17 +1294,18 @@ def compression_experiment(target: _mt.StanceTarget, model: _pl.PlanarModel, ini
                            popsize: int = FIT_SETTINGS["popsize"],
                            maxiter: int = FIT_SETTINGS["maxiter"],
                            polish_evals: int = FIT_SETTINGS["polish_evals"],
-                           spread=VELOCITY_SPREAD) -> dict:
+                           spread=VELOCITY_SPREAD, foot_bounds: Mapping | None = None) -> dict:
     """Fit a (rigid) model to a target under each foot-compression limit, with several seeds.
 
-    ``spread``: half-widths of the touchdown velocity ranges (:func:`velocity_free`).
+    ``spread``: half-widths of the touchdown velocity ranges (:func:`velocity_free`);
+    ``foot_bounds``: the foot coefficients' ranges (:func:`foot_free`, default :data:`FOOT_BOUNDS`).
 
     Returns
     -------
     dict
         Limit -> list of :class:`runimpact.fit.PlanarFitResult` (one per seed).
     """
-    free = rigid_free(initial, spread)
+    free = rigid_free(initial, spread, foot_bounds=foot_bounds)
     return {lim: [fit_condition(target, model, free, lim, initial, seed=s, popsize=popsize,
                                 maxiter=maxiter, polish_evals=polish_evals) for s in seeds]
             for lim in limits}
@@ -1475,25 +1484,44 @@ def match_threshold() -> float:
     return max(totals[CONDITIONS.index("unrestricted")::len(CONDITIONS)])
 
 
-def internal_loading_decision(rigid: Mapping[str, list], wobbling: list) -> dict:
+def internal_loading_decision(rigid: Mapping[str, list], wobbling: list, joint_loads: Mapping) -> dict:
     """Decide ``akyy12.claim.internal_loading`` on the stored fits of the designed experiment.
 
-    The claim holds when the rigid pin-linked model cannot match the
+    The claim holds when (a) the rigid pin-linked model cannot match the
     truth's GRF with the realistic 20 mm limit (its best objective exceeds
-    :func:`match_threshold`, Allen et al.'s scale of a match) while the
+    :func:`match_threshold`, Allen et al.'s scale of a match), (b) the
     model with the truth's internal compliance (its wobbling masses, fitted
-    under the same limit) can (objective at most the threshold).
+    under the same limit) can (objective at most the threshold), and (c)
+    the rigid model's best match of the GRF (the limit of lowest objective)
+    gets the truth's internal loads wrong: its joint reaction forces differ
+    from the truth's by more than the threshold (the largest over hip, knee
+    and ankle of :func:`joint_load_difference`'s RMS measure).
+
+    Parameters
+    ----------
+    rigid : mapping
+        Condition -> stored rows of the rigid fits.
+    wobbling : list
+        Stored rows of the recovery fit.
+    joint_loads : mapping
+        :func:`designed_joint_loads` (condition -> ``largest`` [%], and ``best``).
 
     Returns
     -------
     dict
-        ``value`` (bool), ``threshold`` [%], ``rigid_20mm``, ``compliant_20mm`` [%].
+        ``value`` (bool), ``threshold`` [%], ``rigid_20mm``, ``compliant_20mm`` [%],
+        ``joint_load_difference`` [%] (of the best rigid match, ``joint_load_condition``),
+        ``no_match_20mm``, ``compliant_matches``, ``loads_differ``.
     """
     th = match_threshold()
     r20 = best_row(rigid["20 mm"])["objective"]
     wob = best_row(wobbling)["objective"]
-    return {"value": bool(r20 > th and wob <= th), "threshold": th, "rigid_20mm": r20,
-            "compliant_20mm": wob}
+    c = joint_loads["best"]
+    jl = float(joint_loads[c]["largest"])
+    a, b, d = r20 > th, wob <= th, jl > th
+    return {"value": bool(a and b and d), "threshold": th, "rigid_20mm": r20, "compliant_20mm": wob,
+            "joint_load_difference": jl, "joint_load_condition": c, "no_match_20mm": a,
+            "compliant_matches": b, "loads_differ": d}
 
 
 def recovery_errors(params: Mapping, truth: Mapping) -> dict:
@@ -1588,14 +1616,14 @@ def _fmt_mm(x) -> str:
     return f"{1e3 * x:.1f} mm"
 
 
-@reproduces(ORDERING_ID, INTERNAL_LOADING_ID, chapter="pin-linked")
 def designed_experiment() -> Mapping[str, Outcome]:
     """Decide Allen et al.'s two claims on the designed experiment (stored fits, re-evaluated).
 
     The stored full fits (:data:`EXPERIMENT_FILE`) are checked against the
     truth computed now (same target) and their best parameters re-evaluated
     (same objective); then :func:`ordering_decision` and
-    :func:`internal_loading_decision` decide.
+    :func:`internal_loading_decision` (with :func:`designed_joint_loads`)
+    decide.  The scorecard combines these with the runner's (:func:`claims`).
 
     Returns
     -------
@@ -1622,7 +1650,8 @@ def designed_experiment() -> Mapping[str, Outcome]:
             raise RuntimeError(f"the stored {label} fit gives {now:.6g} % now, {row['objective']:.6g} % "
                                f"stored: regenerate the stored fits (write_experiment_fits)")
     o = ordering_decision(stored["rigid"])
-    il = internal_loading_decision(stored["rigid"], stored["wobbling"])
+    jl = designed_joint_loads(stored, target, truth_res, initial)
+    il = internal_loading_decision(stored["rigid"], stored["wobbling"], jl)
     tr = stored["truth"]
     head = ("DESIGNED EXPERIMENT with known truth, not triple-jump data: a planar running stance "
             "(de Leva body, 72.6 kg; designed hip/knee/ankle angles; Allen wobbling masses in trunk, "
@@ -1639,19 +1668,22 @@ def designed_experiment() -> Mapping[str, Outcome]:
               f"{ORDER_MARGIN}): {o['ordered']}; (b) the 20 mm fit hits its limit (within "
               f"{_fmt_mm(LIMIT_HIT)}): {o['hits_limit']}; (c) the unrestricted fit compresses the foot "
               f"by more than 40 mm: {o['needs_more_than_40mm']}. The claim holds only if all three do.")
-    above = "above" if il["rigid_20mm"] > il["threshold"] else "not above"
-    note_il = (head + f"Test: the claim holds if the rigid model's best objective under the 20 mm "
-               f"limit lies above Allen et al.'s own scale of a match, {il['threshold']:.1f} % (the "
-               f"largest score of their 'best match' fits, Table 1 unrestricted), and the model with "
-               f"the truth's internal compliance (its wobbling masses, fitted under the same limit) "
-               f"does not. Rigid: {il['rigid_20mm']:.2f} % ({above}); with the internal compliance: "
-               f"{il['compliant_20mm']:.2f} %.")
+    note_il = (head + f"Test: (a) the rigid model's best objective under the 20 mm limit lies above Allen et "
+               f"al.'s own scale of a match, {il['threshold']:.1f} % (the largest score of their 'best match' "
+               f"fits, Table 1 unrestricted): {il['rigid_20mm']:.2f} %, {_yn(il['no_match_20mm'])}; (b) the model "
+               f"with the truth's internal compliance (its wobbling masses, fitted under the same limit) "
+               f"matches: {il['compliant_20mm']:.2f} %, {_yn(il['compliant_matches'])}; (c) the rigid model's best "
+               f"GRF match ({il['joint_load_condition']}) gets the truth's joint reaction forces wrong by more "
+               f"than the scale of a match (largest RMS difference of hip, knee, ankle in % of the truth's "
+               f"peak): {il['joint_load_difference']:.1f} %, {_yn(il['loads_differ'])}. Holds on the designed "
+               f"experiment: {_yn(il['value'])}.")
     d_max = max(o["d_vertical"].values())
     if d_max < 0.020 and not o["ordered"]:
         note_o += (f" Here the rigid model compresses its foot by at most {_fmt_mm(d_max)} under "
                    f"every limit (the truth's foot: {_fmt_mm(max(tr['compression'].values()))}): the "
                    f"compliance it lacks shows as a residual of about {o['best']['unrestricted']:.1f} "
                    f"% at any limit, not as a need for more foot compression.")
+    note_o += f" Holds on the designed experiment: {_yn(o['value'])}."
     return {ORDERING_ID: Outcome(o["value"], note_o), INTERNAL_LOADING_ID: Outcome(il["value"], note_il)}
 
 
@@ -1691,8 +1723,12 @@ __all__ += ["ORDERING_ID", "INTERNAL_LOADING_ID", "EXPERIMENT_FILE", "StanceDesi
 #   an independent check): it starts at the measured HAT angle and rate,
 #   the rate being fitted within :data:`VELOCITY_SPREAD`; the measured HAT
 #   angle is the target's ``trunk_angle`` (check only, not in the score);
-# - the touchdown COM velocity is the pelvis velocity in the belt frame at
-#   touchdown (fitted within :data:`VELOCITY_SPREAD`);
+# - the touchdown COM velocity is measured by the force impulse
+#   (:func:`impulse_velocity`: the step's GRF integrated for the whole
+#   body's COM velocity, periodic over the step), in the belt frame, and
+#   fitted within :data:`RUNNER_VELOCITY_SPREAD` of it (the pelvis
+#   velocity, the first reading, is kept in the stored initial conditions
+#   for comparison);
 # - foot contact points: the sole lies at the standing ankle height below
 #   the ankle; heel under the heel marker, ball under the MTP line, toe at
 #   de Leva's foot length ahead of the heel (no toe marker);
@@ -1716,14 +1752,25 @@ RUNNER = {"subject": "RBDS008", "speed": 3.5, "side": "R"}
 #: Indices among the stances of the chosen foot: fitted (three, in place of
 #: Allen's hop, step and jump) and held out.
 RUNNER_SPLIT = {"training": (0, 1, 2), "held_out": (3, 4, 5, 6, 7)}
-#: Settings of the stored runner fits (one seed: the fits are per stance).
-RUNNER_SETTINGS = {"rigid": {"popsize": 8, "maxiter": 120, "seeds": (0,), "polish_evals": 2000},
-                   "wobbling": {"popsize": 6, "maxiter": 80, "seeds": (0,), "polish_evals": 1500}}
+#: Settings of the stored runner fits (two seeds per fit, to show how far
+#: the search repeats itself).
+RUNNER_SETTINGS = {"rigid": {"popsize": 8, "maxiter": 120, "seeds": (0, 1), "polish_evals": 2000},
+                   "wobbling": {"popsize": 6, "maxiter": 80, "seeds": (0, 1), "polish_evals": 1500}}
+#: Search ranges of the runner's foot coefficients (:data:`FOOT_BOUNDS`'s
+#: meaning and units), wider below than the designed experiment's: the
+#: first reading's fits ended at the lower bounds of k2, k3, k4 and k5.
+RUNNER_FOOT_BOUNDS = {"k1": (1e3, 1e6), "k2": (1e3, 1e8), "k3": (10.0, 1e6), "k4": (1e-3, 100.0),
+                      "k5": (0.1, 1e5)}
+#: Search ranges of the runner's wobbling couplings (:data:`WOBBLING_BOUNDS`'s
+#: meaning), softer and less damped below: the first reading's fits ended
+#: at the lower bounds of k7 (thigh, shank) and k8 (trunk).
+RUNNER_WOBBLING_BOUNDS = {"frequency": (1.0, 50.0), "damping_ratio": (0.01, 1.0), "amplitude": 0.01}
 #: Half-widths of the runner's touchdown velocity ranges around the measured
 #: values (:data:`VELOCITY_SPREAD`'s meaning): forward and vertical COM
 #: velocity [m/s], HAT angular velocity [rad/s] -- wider than the designed
-#: experiment's: the pelvis stands in for the COM and for the HAT.
-RUNNER_VELOCITY_SPREAD = (0.3, 0.3, 2.0)
+#: experiment's: the lumped HAT (swing leg and arms at fixed heights) is
+#: not the body, and the pelvis stands in for the HAT's rotation.
+RUNNER_VELOCITY_SPREAD = (0.3, 0.4, 2.0)
 #: Settings of the held-out fits of the touchdown velocities only (coefficients transferred).
 RUNNER_HELD_OUT_SETTINGS = {"popsize": 6, "maxiter": 40, "seed": 0, "polish_evals": 300}
 #: Reduced fit of the runner (CI): rigid, unrestricted, first training stance.
@@ -1901,6 +1948,57 @@ def _lowpassed_forces(forces):
     return _np.asarray(forces.t, dtype=float), fx, fz
 
 
+def impulse_velocity(t, fx, fz, t_on: float, t_next: float, mass: float, speed: float) -> tuple[float, float]:
+    """The whole body's COM velocity at touchdown from the force impulse of one step.
+
+    Over a step of steady treadmill running (touchdown ``t_on`` to the
+    next touchdown of either foot, ``t_next``) the COM velocity is
+    periodic and its mean is zero in the laboratory: the GRF, less its
+    mean over the step (the body weight and the mean horizontal force the
+    belt balances), is integrated for the velocity change, and the
+    constant is set by the zero mean.  Forward velocity in the belt frame:
+    the treadmill speed plus the laboratory velocity.
+
+    Parameters
+    ----------
+    t : array_like
+        Time of the force samples [s].
+    fx, fz : array_like
+        Horizontal (anterior) and vertical GRF [N], filtered.
+    t_on, t_next : float
+        Touchdown and the next touchdown [s].
+    mass : float
+        Body mass [kg].
+    speed : float
+        Treadmill speed [m/s].
+
+    Returns
+    -------
+    (vx, vz) : tuple of float
+        Forward (belt frame) and vertical COM velocity at ``t_on`` [m/s].
+
+    Raises
+    ------
+    ValueError
+        If the step holds fewer than 10 force samples or ``mass`` is not positive.
+    """
+    from scipy.integrate import cumulative_trapezoid
+    if not mass > 0:
+        raise ValueError(f"mass must be positive [kg], got {mass!r}")
+    t = _np.asarray(t, dtype=float)
+    i = (t >= t_on) & (t <= t_next)
+    if i.sum() < 10:
+        raise ValueError(f"the step {t_on:.3f}-{t_next:.3f} s holds {int(i.sum())} force samples "
+                         f"(at least 10 needed)")
+    tt = t[i]
+    out = []
+    for f in (_np.asarray(fx, dtype=float)[i], _np.asarray(fz, dtype=float)[i]):
+        v = cumulative_trapezoid((f - f.mean()) / mass, tt, initial=0.0)
+        v -= _np.trapezoid(v, tt) / (tt[-1] - tt[0])
+        out.append(float(v[0]))
+    return float(speed) + out[0], out[1]
+
+
 def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *, _filtered=None):
     """Stance ``k`` of the runner's foot: the driven model, the target and the initial conditions.
 
@@ -1912,8 +2010,14 @@ def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *
     target : runimpact.matching.StanceTarget
         The stance's filtered GRF on a 1 ms grid, with the measured HAT angle.
     initial : dict
-        ``q0`` (HAT angle), ``u0`` (HAT rate), ``com_velocity`` (pelvis, belt
-        frame), ``touchdown=True``.
+        ``q0`` (HAT angle), ``u0`` (HAT rate), ``com_velocity`` (force
+        impulse, belt frame: :func:`impulse_velocity`), ``touchdown=True``,
+        and ``pelvis_velocity`` (the pelvis markers', for comparison) [m, rad, m/s, rad/s].
+
+    Raises
+    ------
+    ValueError
+        If the stance is the trial's last (no next touchdown for the impulse).
     """
     st = runner.stances[k]
     s = runner.side
@@ -1932,8 +2036,12 @@ def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *
     pel = st.belt_frame()["pelvis"]
     vx = float(make_interp_spline(st.t, pel[:, 0], k=5)(0.0, 1))
     vz = float(make_interp_spline(st.t, pel[:, 1], k=5)(0.0, 1))
+    if st.step.flight_time is None:
+        raise ValueError(f"stance {k} is the trial's last: no next touchdown for the force impulse")
+    v_imp = impulse_velocity(t, fx, fz, st.t_on, st.t_on + st.contact_time + st.step.flight_time,
+                             runner.mass, runner.speed)
     initial = {"q0": {"x": 0.0, "z": 1.0, "angle": float(hs(0.0))}, "u0": {"angle": float(hs(0.0, 1))},
-               "com_velocity": (vx, vz), "touchdown": True}
+               "com_velocity": v_imp, "touchdown": True, "pelvis_velocity": (vx, vz)}
     return model, target, initial
 
 
@@ -1971,13 +2079,14 @@ def runner_stance_fits(model: _pl.PlanarModel, target: _mt.StanceTarget, initial
     r, w = s["rigid"], s["wobbling"]
     rigid = compression_experiment(target, model.rigid(), initial, limits=limits, seeds=r["seeds"],
                                    popsize=r["popsize"], maxiter=r["maxiter"], polish_evals=r["polish_evals"],
-                                   spread=RUNNER_VELOCITY_SPREAD)
+                                   spread=RUNNER_VELOCITY_SPREAD, foot_bounds=RUNNER_FOOT_BOUNDS)
     rows = {lim: [_row(x) for x in fits] for lim, fits in rigid.items()}
     wob = {}
     for lim in limits:
         fixed = {k: best_row(rows[lim])["params"][k] for k in _HORIZONTAL}
         m = model.with_params(**fixed)
-        free = wobbling_free(m, initial, RUNNER_VELOCITY_SPREAD)
+        free = wobbling_free(m, initial, RUNNER_VELOCITY_SPREAD, foot_bounds=RUNNER_FOOT_BOUNDS,
+                             wobbling_bounds=RUNNER_WOBBLING_BOUNDS)
         wob[lim] = []
         for seed in w["seeds"]:
             row = _row(fit_condition(target, m, free, lim, initial, seed=seed, popsize=w["popsize"],
@@ -1988,8 +2097,11 @@ def runner_stance_fits(model: _pl.PlanarModel, target: _mt.StanceTarget, initial
 
 
 def _initial_record(initial: Mapping) -> dict:
-    return {"q0": dict(initial["q0"]), "u0": dict(initial.get("u0") or {}),
-            "com_velocity": [float(v) for v in initial["com_velocity"]]}
+    out = {"q0": dict(initial["q0"]), "u0": dict(initial.get("u0") or {}),
+           "com_velocity": [float(v) for v in initial["com_velocity"]]}
+    if "pelvis_velocity" in initial:
+        out["pelvis_velocity"] = [float(v) for v in initial["pelvis_velocity"]]
+    return out
 
 
 def _fit_one(args):
@@ -2043,6 +2155,10 @@ def write_runner_fits(runner: Runner | None = None, path=None, *, split: Mapping
     out["held_out"] = held_out_fits(runner, out)
     out["settings"]["held_out"] = _settings(RUNNER_HELD_OUT_SETTINGS)
     out["settings"]["velocity_spread"] = list(RUNNER_VELOCITY_SPREAD)
+    out["settings"]["foot_bounds"] = {k: list(v) for k, v in RUNNER_FOOT_BOUNDS.items()}
+    out["settings"]["wobbling_bounds"] = {k: (list(v) if isinstance(v, tuple) else v)
+                                          for k, v in RUNNER_WOBBLING_BOUNDS.items()}
+    out["joint_loads"] = runner_joint_loads(runner, out)
     p = Path(RUNNER_FILE if path is None else path)
     p.write_text(_json.dumps(out, indent=1) + "\n", encoding="utf-8")
     return p
@@ -2109,6 +2225,102 @@ def evaluate_params(params: Mapping, target: _mt.StanceTarget, model: _pl.Planar
             if k not in ("sweep", "excursions")}
 
 
+#: Joints whose reaction loads are compared (:attr:`runimpact.planar.PlanarResult.joints`).
+JOINTS = ("hip", "knee", "ankle")
+
+
+def row_simulation(row: Mapping, model: _pl.PlanarModel, target: _mt.StanceTarget,
+                   initial: Mapping) -> _pl.PlanarResult:
+    """Simulate a stored fit (its coefficients, ``fixed`` ones and fitted touchdown velocities).
+
+    Touchdown velocities not in the row are ``initial``'s.  Simulated on the
+    target's grid to take-off, over the fit's own time span
+    (:class:`runimpact.fit.PlanarObjective`'s ``t_end``).
+    """
+    p = {**row.get("fixed", {}), **row["params"]}
+    vx = float(p.pop("com_velocity.x", initial["com_velocity"][0]))
+    vz = float(p.pop("com_velocity.z", initial["com_velocity"][1]))
+    w = float(p.pop("u0.angle", dict(initial.get("u0") or {}).get("angle", 0.0)))
+    m = model.with_params(**p)
+    name = next(iter(p))
+    obj = _fit.PlanarObjective(m, target, {name: (0.5 * p[name], 2.0 * p[name])}, q0=initial.get("q0"),
+                               u0={"angle": w}, com_velocity=(vx, vz), touchdown=True)
+    return _pl.simulate(m, obj.t_end, q0=initial.get("q0"), u0={"angle": w}, com_velocity=(vx, vz),
+                        touchdown=True, stop_at_takeoff=True, **obj.settings)
+
+
+def joint_load_difference(result: _pl.PlanarResult, reference: _pl.PlanarResult, joints=JOINTS) -> dict:
+    """How far a simulation's joint reaction forces are from a reference's.
+
+    For each joint, the RMS over the common samples of the vector
+    difference of the reaction forces (:attr:`runimpact.planar.JointHistory.force`,
+    the force the parent exerts on the subtree) as % of the reference's
+    peak resultant, the measure Allen et al. use for the GRF (``fx``,
+    ``fz``); and the difference of the peak resultants [% of the reference's].
+
+    Returns
+    -------
+    dict
+        ``rms``, ``peak``: joint -> [%]; ``largest``: the largest ``rms`` [%];
+        ``peak_reference``: joint -> [N]; ``grf_rms``: the same RMS measure of
+        the two GRFs (x, z) [%], to compare with.
+
+    Raises
+    ------
+    ValueError
+        If a joint is missing from either result or the results share no sample.
+    """
+    out = {"rms": {}, "peak": {}, "peak_reference": {}}
+    for j in joints:
+        if j not in result.joints or j not in reference.joints:
+            raise ValueError(f"joint {j!r} is not in both results (joints: {sorted(result.joints)})")
+        a, b = _np.asarray(result.joints[j].force), _np.asarray(reference.joints[j].force)
+        n = min(len(a), len(b))
+        if n < 2:
+            raise ValueError("the results share fewer than two samples")
+        pa, pb = _np.hypot(*a.T).max(), _np.hypot(*b.T).max()
+        d = a[:n] - b[:n]
+        out["rms"][j] = float(100.0 * _np.sqrt(_np.mean(_np.sum(d * d, axis=1))) / pb)
+        out["peak"][j] = float(100.0 * (pa - pb) / pb)
+        out["peak_reference"][j] = float(pb)
+    out["largest"] = max(out["rms"].values())
+    n = min(len(result.t), len(reference.t))
+    fa = _np.stack([result.grf_x[:n], result.grf_z[:n]], axis=1)
+    fb = _np.stack([reference.grf_x, reference.grf_z], axis=1)
+    d = fa - fb[:n]
+    out["grf_rms"] = float(100.0 * _np.sqrt(_np.mean(_np.sum(d * d, axis=1))) / _np.hypot(*fb.T).max())
+    return out
+
+
+def runner_joint_loads(runner: Runner, stored: Mapping, *, limit: str = "unrestricted") -> dict:
+    """Joint reaction loads of the two models that match each training stance's GRF.
+
+    For each training stance, the best rigid and the best wobbling fit under
+    ``limit`` are simulated (:func:`row_simulation`) and the rigid model's
+    joint reaction forces compared with the wobbling model's
+    (:func:`joint_load_difference`): how far the internal loads of two
+    pin-linked models that match the same measured GRF differ.
+
+    Returns
+    -------
+    dict
+        ``limit``, and ``stances``: list of ``{k, index, objective_rigid,
+        objective_wobbling, rms, peak, largest, grf_rms}`` [%].
+    """
+    body = runner_body(runner)
+    filt = _lowpassed_forces(runner.forces)
+    rows = []
+    for st in stored["stances"]:
+        model, target, initial = runner_stance(runner, st["k"], body, _filtered=filt)
+        r, w = best_row(st["rigid"][limit]), best_row(st["wobbling"][limit])
+        d = joint_load_difference(row_simulation(r, model.rigid(), target, initial),
+                                  row_simulation(w, model, target, initial))
+        rows.append({"k": st["k"], "index": st["index"], "objective_rigid": r["objective"],
+                     "objective_wobbling": w["objective"], "rms": d["rms"], "peak": d["peak"],
+                     "largest": d["largest"], "grf_rms": d["grf_rms"]})
+    return {"limit": limit, "stances": rows}
+
+
 def _transfer(stored: Mapping, kind: str, limit: str) -> tuple[dict, int]:
     """Coefficients of the best training fit of ``kind`` under ``limit`` and its stance."""
     best = min(((best_row(st[kind][limit]), st["k"]) for st in stored["stances"]),
@@ -2117,30 +2329,61 @@ def _transfer(stored: Mapping, kind: str, limit: str) -> tuple[dict, int]:
     return {**row.get("fixed", {}), **{n: v for n, v in row["params"].items() if n not in _VELOCITIES}}, k
 
 
-def held_out_evaluation(runner: Runner, stored: Mapping, *, held_out=None) -> dict:
+def velocity_correction(stored: Mapping, kind: str, limit: str) -> dict:
+    """What the best training fit of ``kind`` under ``limit`` changed in the measured touchdown velocities.
+
+    The fitted minus the measured (stored ``initial``) forward and vertical
+    COM velocity [m/s] and HAT angular velocity [rad/s] of the training fit
+    whose coefficients :func:`_transfer` passes on: the model's own bias
+    (a lumped HAT, a pelvis-driven trunk), learnt on the training stance.
+    """
+    _, src = _transfer(stored, kind, limit)
+    st = next(x for x in stored["stances"] if x["k"] == src)
+    p, ini = best_row(st[kind][limit])["params"], st["initial"]
+    return {"com_velocity.x": p["com_velocity.x"] - ini["com_velocity"][0],
+            "com_velocity.z": p["com_velocity.z"] - ini["com_velocity"][1],
+            "u0.angle": p["u0.angle"] - float(ini["u0"].get("angle", 0.0))}
+
+
+def held_out_evaluation(runner: Runner, stored: Mapping, *, held_out=None, velocities: str = "measured") -> dict:
     """Simulate the held-out stances with the best training coefficients (no fit).
 
     For each model (rigid, wobbling) and limit, the coefficients of the best
     training fit (:func:`_transfer`) are used on each held-out stance with
-    its own drives and its own measured touchdown velocities.
+    its own drives and its own measured touchdown velocities
+    (``velocities="measured"``), or those measured velocities corrected by
+    what the training fit changed in its own (``"corrected"``,
+    :func:`velocity_correction`).  Nothing is fitted to a held-out stance.
 
     Returns
     -------
     dict
         ``kind -> limit -> list`` of dicts (``k``, ``index``, the evaluation of :func:`evaluate_params`),
-        and ``source``: ``kind -> limit ->`` training stance of the coefficients.
+        ``source``: ``kind -> limit ->`` training stance of the coefficients, and ``velocities``.
+
+    Raises
+    ------
+    ValueError
+        For ``velocities`` other than ``"measured"`` or ``"corrected"``.
     """
+    if velocities not in ("measured", "corrected"):
+        raise ValueError(f"velocities must be 'measured' or 'corrected', got {velocities!r}")
     held = list(stored["split"]["held_out"] if held_out is None else held_out)
     held = [k for k in held if k < len(runner.stances)]
     cases = runner_stances(runner, held)
-    out = {"rigid": {}, "wobbling": {}, "source": {"rigid": {}, "wobbling": {}}}
+    out = {"rigid": {}, "wobbling": {}, "source": {"rigid": {}, "wobbling": {}}, "velocities": velocities}
     for kind in ("rigid", "wobbling"):
         for lim in CONDITIONS:
             params, src = _transfer(stored, kind, lim)
             out["source"][kind][lim] = src
+            dv = velocity_correction(stored, kind, lim) if velocities == "corrected" else None
             rows = []
             for k, (model, target, initial) in zip(held, cases):
                 mdl = model.rigid() if kind == "rigid" else model
+                if dv is not None:
+                    vx, vz = initial["com_velocity"]
+                    initial = {**initial, "com_velocity": (vx + dv["com_velocity.x"], vz + dv["com_velocity.z"]),
+                               "u0": {"angle": initial["u0"]["angle"] + dv["u0.angle"]}}
                 rows.append({"k": k, "index": int(runner.stances[k].index),
                              **evaluate_params(params, target, mdl, initial, lim)})
             out[kind][lim] = rows
@@ -2184,19 +2427,46 @@ def held_out_fits(runner: Runner, stored: Mapping, *, held_out=None, settings: M
     return out
 
 
-def runner_tables(stored: Mapping, held: Mapping | None = None) -> dict:
+#: Names of the stance sets in the runner's tables and summary.
+RUNNER_SETS = ("training", "held-out, v measured", "held-out, v corrected", "held-out, v fitted")
+
+
+def _held_sets(stored: Mapping, held) -> list:
+    """(set name, kind -> limit -> rows) of the held-out evaluations given and the stored held-out fits."""
+    if held is None:
+        held = []
+    elif isinstance(held, Mapping):
+        held = [held]
+    out = [(f"held-out, v {h.get('velocities', 'measured')}", h) for h in held]
+    if "held_out" in stored:
+        out.append(("held-out, v fitted", stored["held_out"]))
+    return out
+
+
+def runner_tables(stored: Mapping, held=None) -> dict:
     """Tables like Allen et al.'s Tables 1 and 2, from stored fits (and held-out evaluations).
+
+    Parameters
+    ----------
+    stored : mapping
+        :func:`runner_fits`.
+    held : mapping or sequence of mappings, optional
+        :func:`held_out_evaluation` results (``velocities`` "measured" or
+        "corrected"); the stored held-out fits (velocities fitted) are
+        always included.
 
     Returns
     -------
     dict
-        ``table1``: rows ``(model, set, stance, limit, fx, fz, tx, tz, mx, mz, total, objective)``
+        ``table1``: rows ``(model, set, stance, limit, fx, fz, tx, tz, mx, mz, score, objective)``
         [%]; ``table2``: rows ``(model, set, stance, limit, vertical, horizontal)`` [mm];
-        ``coefficients``: rows ``(model, stance, limit, name -> value)`` [SI].
+        ``coefficients``: rows ``(model, stance, limit, name -> value)`` [SI], training fits;
+        ``seeds``: rows ``(model, stance, limit, objectives of the seeds)`` [%].  Set names:
+        :data:`RUNNER_SETS`.
     """
-    t1, t2, co = [], [], []
-    for st in stored["stances"]:
-        for kind in ("rigid", "wobbling"):
+    t1, t2, co, sd = [], [], [], []
+    for kind in ("rigid", "wobbling"):
+        for st in stored["stances"]:
             for lim in CONDITIONS:
                 r = best_row(st[kind][lim])
                 c = r["components"]
@@ -2204,27 +2474,23 @@ def runner_tables(stored: Mapping, held: Mapping | None = None) -> dict:
                            r["objective"]))
                 t2.append((kind, "training", st["index"], lim, 1e3 * r["d_vertical"], 1e3 * r["d_horizontal"]))
                 co.append((kind, st["index"], lim, {**r.get("fixed", {}), **r["params"]}))
-    for kind in ("rigid", "wobbling"):
-        for lim in CONDITIONS:
-            for r in stored.get("held_out", {}).get(kind, {}).get(lim, []):
-                c = r["components"]
-                t1.append((kind, "held-out, v fitted", r["index"], lim, *(c[x] for x in COMPONENTS), r["score"],
-                           r["objective"]))
-                t2.append((kind, "held-out, v fitted", r["index"], lim, 1e3 * r["d_vertical"],
-                           1e3 * r["d_horizontal"]))
-    if held is not None:
-        for kind in ("rigid", "wobbling"):
+                sd.append((kind, st["index"], lim, [x["objective"] for x in st[kind][lim]]))
+        for name, h in _held_sets(stored, held):
             for lim in CONDITIONS:
-                for r in held[kind][lim]:
-                    t1.append((kind, "held-out", r["index"], lim, *(r[x] for x in COMPONENTS), r["score"],
+                for r in h[kind][lim]:
+                    c = r["components"] if "components" in r else r
+                    t1.append((kind, name, r["index"], lim, *(c[x] for x in COMPONENTS), r["score"],
                                r["objective"]))
-                    t2.append((kind, "held-out", r["index"], lim, 1e3 * r["d_vertical"],
-                               1e3 * r["d_horizontal"]))
-    return {"table1": t1, "table2": t2, "coefficients": co}
+                    t2.append((kind, name, r["index"], lim, 1e3 * r["d_vertical"], 1e3 * r["d_horizontal"]))
+    return {"table1": t1, "table2": t2, "coefficients": co, "seeds": sd}
 
 
-def runner_summary(stored: Mapping, held: Mapping | None = None) -> dict:
-    """Means over the stances: ``kind -> set -> limit -> {objective, d_vertical}`` [%, m]."""
+def runner_summary(stored: Mapping, held=None) -> dict:
+    """Means over the stances: ``kind -> set -> limit -> {objective, d_vertical}`` [%, m].
+
+    ``held`` as :func:`runner_tables`; ``d_vertical`` lists each stance's
+    largest vertical foot compression [m].
+    """
     out = {}
     for kind in ("rigid", "wobbling"):
         out[kind] = {"training": {}}
@@ -2232,15 +2498,10 @@ def runner_summary(stored: Mapping, held: Mapping | None = None) -> dict:
             rows = [best_row(st[kind][lim]) for st in stored["stances"]]
             out[kind]["training"][lim] = {"objective": float(_np.mean([r["objective"] for r in rows])),
                                           "d_vertical": [r["d_vertical"] for r in rows]}
-        if "held_out" in stored:
-            out[kind]["held-out, v fitted"] = {
-                lim: {"objective": float(_np.mean([r["objective"] for r in stored["held_out"][kind][lim]])),
-                      "d_vertical": [r["d_vertical"] for r in stored["held_out"][kind][lim]]}
-                for lim in CONDITIONS}
-        if held is not None:
-            out[kind]["held-out"] = {lim: {"objective": float(_np.mean([r["objective"] for r in held[kind][lim]])),
-                                           "d_vertical": [r["d_vertical"] for r in held[kind][lim]]}
-                                     for lim in CONDITIONS}
+        for name, h in _held_sets(stored, held):
+            out[kind][name] = {lim: {"objective": float(_np.mean([r["objective"] for r in h[kind][lim]])),
+                                     "d_vertical": [r["d_vertical"] for r in h[kind][lim]]}
+                               for lim in CONDITIONS}
     return out
 
 
@@ -2267,7 +2528,8 @@ def runner_reduced_check(runner: Runner | None = None, stored: Mapping | None = 
     s = dict(RUNNER_REDUCED_SETTINGS if settings is None else settings)
     with _warnings.catch_warnings():
         _warnings.simplefilter("ignore", _fit.FitBoundWarning)
-        res = fit_condition(target, model.rigid(), rigid_free(initial, RUNNER_VELOCITY_SPREAD), limit, initial,
+        res = fit_condition(target, model.rigid(),
+                            rigid_free(initial, RUNNER_VELOCITY_SPREAD, foot_bounds=RUNNER_FOOT_BOUNDS), limit, initial,
                             seed=s.get("seed", 0), popsize=s["popsize"], maxiter=s["maxiter"],
                             polish_evals=s.get("polish_evals", 300))
     best = best_row(st["rigid"][limit])
@@ -2282,75 +2544,105 @@ def _fmt_list(xs, fmt="{:.1f}") -> str:
     return "/".join(fmt.format(x) for x in xs)
 
 
+def verified_runner_fits(runner: Runner, stored: Mapping | None = None) -> dict:
+    """The stored runner fits, checked against ``runner`` and re-evaluated now.
+
+    Every best row (per stance, model and limit) must give its stored
+    objective again with the runner's data (same model, target and
+    initial conditions).
+
+    Raises
+    ------
+    ValueError
+        If the stored fits are of another runner or stance (:func:`runner_fits`).
+    RuntimeError
+        If a stored fit no longer gives its stored objective.
+    """
+    stored = runner_fits(runner=runner) if stored is None else stored
+    body = runner_body(runner)
+    filt = _lowpassed_forces(runner.forces)
+    for st in stored["stances"]:
+        model, target, initial = runner_stance(runner, st["k"], body, _filtered=filt)
+        for kind, mdl in (("rigid", model.rigid()), ("wobbling", model)):
+            for lim in CONDITIONS:
+                row = best_row(st[kind][lim])
+                m = mdl.with_params(**row["fixed"]) if row.get("fixed") else mdl
+                now = evaluate_row(row, target, m, initial)["objective"]
+                if abs(now - row["objective"]) > 1e-6 * max(1.0, row["objective"]):
+                    raise RuntimeError(f"the stored {kind} {lim} fit of stance {st['k']} gives {now:.6g} % "
+                                       f"now, {row['objective']:.6g} % stored: regenerate the stored fits "
+                                       f"(write_runner_fits)")
+    return stored
+
+
+def _load_stored_runner():
+    """(stored fits, runner or None): the runner of the stored fits, if its data are found."""
+    from .. import data as _dt
+    stored = runner_fits()
+    who = stored["runner"]
+    try:
+        runner = load_runner(who["subject"], who["speed"], side=who["side"])
+    except _dt.DataNotFoundError:
+        return stored, None
+    return stored, runner
+
+
 @reproduces(OBJECTIVE_ID, COMPRESSION_ID, chapter="pin-linked")
 def runner_study() -> Mapping[str, Outcome]:
     """Allen et al.'s objective and compressions computed on a real runner: marked ``differs``.
 
-    The stored fits (:data:`RUNNER_FILE`) of :data:`RUNNER` are checked
-    against the runner's data and their best rows re-evaluated; the
-    held-out stances are evaluated (:func:`held_out_evaluation`).  Values:
-    ``akyy12.objective`` -- the mean over the three training stances of the
-    best objective of the wobbling model (Allen et al.'s structure) per
-    limit [%]; ``akyy12.compression`` -- its largest vertical foot
-    compression under the unrestricted limit in each training stance [mm]
-    (three stances in place of hop, step and jump).  Both are ``differs``
-    whatever their values: a running stance is not a triple-jump phase.
-    Without the RBDS data, the stored values are reported unchecked (the
-    note says so).
+    The stored fits (:data:`RUNNER_FILE`) of their runner (the chapter's,
+    :data:`RUNNER`) are checked against the runner's data and their best
+    rows re-evaluated (:func:`verified_runner_fits`); the held-out stances
+    are evaluated (:func:`held_out_evaluation`, measured and corrected
+    touchdown velocities).  Values: ``akyy12.objective`` -- the mean over
+    the three training stances of the best objective of the wobbling model
+    (Allen et al.'s structure) per limit [%]; ``akyy12.compression`` -- its
+    largest vertical foot compression under the unrestricted limit in each
+    training stance [mm] (three stances in place of hop, step and jump).
+    Both are ``differs`` whatever their values: a running stance is not a
+    triple-jump phase.  Without the RBDS data, the stored values are
+    reported unchecked (the note says so).
 
     Returns
     -------
     dict
         ``akyy12.objective``, ``akyy12.compression`` -> :class:`~runimpact.book.scorecard.Outcome`.
     """
-    from .. import data as _dt
-    stored = runner_fits()
-    try:
-        runner = load_runner(stored["runner"]["subject"], stored["runner"]["speed"], side=stored["runner"]["side"])
-    except _dt.DataNotFoundError:
-        runner = None
+    stored, runner = _load_stored_runner()
     held = None
     if runner is not None:
-        stored = runner_fits(runner=runner)
-        body = runner_body(runner)
-        filt = _lowpassed_forces(runner.forces)
-        for st in stored["stances"]:
-            model, target, initial = runner_stance(runner, st["k"], body, _filtered=filt)
-            for kind, mdl in (("rigid", model.rigid()), ("wobbling", model)):
-                for lim in CONDITIONS:
-                    row = best_row(st[kind][lim])
-                    m = mdl.with_params(**row["fixed"]) if row.get("fixed") else mdl
-                    now = evaluate_row(row, target, m, initial)["objective"]
-                    if abs(now - row["objective"]) > 1e-6 * max(1.0, row["objective"]):
-                        raise RuntimeError(f"the stored {kind} {lim} fit of stance {st['k']} gives {now:.6g} % "
-                                           f"now, {row['objective']:.6g} % stored: regenerate the stored fits "
-                                           f"(write_runner_fits)")
-        held = held_out_evaluation(runner, stored)
+        stored = verified_runner_fits(runner, stored)
+        held = [held_out_evaluation(runner, stored, velocities=v) for v in ("measured", "corrected")]
     s = runner_summary(stored, held)
     who = stored["runner"]
     wob, rig = s["wobbling"], s["rigid"]
     J = [wob["training"][c]["objective"] for c in CONDITIONS]
     d_unres = [1e3 * d for d in wob["training"]["unrestricted"]["d_vertical"]]
+    n_seeds = len(stored["settings"]["rigid"]["seeds"])
     head = (f"DIFFERS BY CONSTRUCTION: a real runner's treadmill stance ({who['subject']}, {who['speed']:g} m/s, "
             f"{who['mass']:g} kg, {who['side']} foot, RBDS data), not the triple-jump hop/step/jump of the "
             f"paper: the numbers are the paper's quantities computed on another movement, not a reproduction. "
             f"Model: HAT (moving with the pelvis: no trunk markers; free angle), thigh, shank, foot, driven "
             f"by the measured hip/knee/ankle angles, thigh and shank lengths from the static calibration, de "
-            f"Leva inertias; target the measured GRF (50 Hz low-pass) of stances "
-            f"{[st['index'] for st in stored['stances']]} (training, each fitted in place of a phase). ")
+            f"Leva inertias; touchdown velocities from the force impulse, fitted within a range; target the "
+            f"measured GRF (50 Hz low-pass) of stances {[st['index'] for st in stored['stances']]} (training, "
+            f"each fitted in place of a phase; {n_seeds} searches each, the best kept). ")
     by = ", ".join(f"{c}: wobbling {wob['training'][c]['objective']:.1f} %, rigid "
                    f"{rig['training'][c]['objective']:.1f} %" for c in CONDITIONS)
-    if held is not None:
-        ho = ("; held-out stances " + str([r["index"] for r in held["rigid"]["unrestricted"]])
-              + " with the best training coefficients and their own measured touchdown velocities (no fit): "
-              + ", ".join(f"{c}: wobbling {wob['held-out'][c]['objective']:.1f} %, rigid "
-                          f"{rig['held-out'][c]['objective']:.1f} %" for c in CONDITIONS))
-    else:
-        ho = "; RBDS data not found: stored values, not re-evaluated, no held-out evaluation"
-    if "held_out" in stored:
-        ho += ("; held-out with the transferred coefficients and only the touchdown velocities fitted: "
-               + ", ".join(f"{c}: wobbling {wob['held-out, v fitted'][c]['objective']:.1f} %, rigid "
-                           f"{rig['held-out, v fitted'][c]['objective']:.1f} %" for c in CONDITIONS))
+    parts = []
+    for name, what in (("held-out, v measured", "their own measured touchdown velocities"),
+                       ("held-out, v corrected", "their measured touchdown velocities corrected as the "
+                                                 "training fit corrected its own"),
+                       ("held-out, v fitted", "only the touchdown velocities fitted")):
+        if name in wob:
+            parts.append(f"with {what}: " + ", ".join(
+                f"{c} wobbling {wob[name][c]['objective']:.1f} %, rigid {rig[name][c]['objective']:.1f} %"
+                for c in CONDITIONS))
+    ho = (f"; held-out stances {stored['split']['held_out']} with the best training coefficients, "
+          + "; ".join(parts))
+    if runner is None:
+        ho += "; RBDS data not found: stored values, not re-evaluated, no held-out evaluation without a fit"
     note_j = head + f"Mean best objective of the training stances per limit: {by}{ho}."
     note_d = (head + f"Largest vertical foot compression of the unrestricted wobbling fits, per training stance: "
               f"{_fmt_list(d_unres)} mm (rigid: "
@@ -2361,9 +2653,198 @@ def runner_study() -> Mapping[str, Outcome]:
             COMPRESSION_ID: Outcome(d_unres, note_d, status="differs")}
 
 
+# ---------------------------------------------------------------------------
+# the two claims, decided on the runner and on the designed experiment
+# ---------------------------------------------------------------------------
+
+#: The model of Allen et al.'s structure (wobbling masses in trunk, thigh and
+#: shank) decides the ordering claim on the runner, as in their study.
+RUNNER_CLAIM_MODEL = "wobbling"
+
+
+def runner_ordering_decision(stored: Mapping, kind: str = RUNNER_CLAIM_MODEL) -> dict:
+    """Decide ``akyy12.claim.ordering`` on the runner's stored fits (training stances).
+
+    Allen et al.'s test on their three phases, on the three training stances
+    of the model ``kind``: (a) the mean over the stances of the best
+    objective falls from 20 mm to 40 mm and from 40 mm to unrestricted by
+    more than the margin (the largest spread of the objective over the
+    searches of one stance and limit, at least :data:`ORDER_MARGIN`);
+    (b) every stance's best 20 mm fit reaches its limit (within
+    :data:`LIMIT_HIT`); (c) every stance's best unrestricted fit compresses
+    the foot by more than 40 mm.
+
+    Returns
+    -------
+    dict
+        ``value``, ``best`` (condition -> mean objective [%]), ``margin`` [%],
+        ``ordered``, ``hits_limit``, ``needs_more_than_40mm``, ``d_vertical``
+        (condition -> list per stance [m]), ``kind``.
+    """
+    best = {c: [best_row(st[kind][c]) for st in stored["stances"]] for c in CONDITIONS}
+    J = {c: float(_np.mean([r["objective"] for r in best[c]])) for c in CONDITIONS}
+    spread = max(max(r["objective"] for r in st[kind][c]) - min(r["objective"] for r in st[kind][c])
+                 for st in stored["stances"] for c in CONDITIONS)
+    margin = max(ORDER_MARGIN, spread)
+    ordered = J["20 mm"] > J["40 mm"] + margin and J["40 mm"] > J["unrestricted"] + margin
+    hits = all(max(r["d_vertical"], r["d_horizontal"]) >= 0.020 - LIMIT_HIT for r in best["20 mm"])
+    more = all(r["d_vertical"] > 0.040 for r in best["unrestricted"])
+    return {"value": bool(ordered and hits and more), "best": J, "margin": margin, "ordered": ordered,
+            "hits_limit": hits, "needs_more_than_40mm": more, "kind": kind,
+            "d_vertical": {c: [r["d_vertical"] for r in best[c]] for c in CONDITIONS}}
+
+
+def runner_internal_loading_decision(stored: Mapping, joint_loads: Mapping) -> dict:
+    """Decide ``akyy12.claim.internal_loading`` on the runner's stored fits.
+
+    The claim holds on the runner when (a) neither pin-linked model (rigid,
+    with wobbling masses: neither has joint or bone compliance) matches the
+    measured GRF with the realistic 20 mm foot: the mean over the training
+    stances of its best objective exceeds :func:`match_threshold`; (b) the
+    model of Allen et al.'s structure matches when the foot is unrestricted
+    (mean objective at most the threshold: the missing compliance, not the
+    model's kinematics, is what fails at 20 mm); and (c) matching the GRF
+    does not fix the internal loads: the joint reaction forces of the two
+    models matched without a limit differ by more than the threshold (the
+    mean over the stances of the largest of hip, knee and ankle,
+    :func:`runner_joint_loads`).  There is no measured internal load, so
+    (c) tests whether the GRF determines the joint loads, not whether the
+    model's are right.
+
+    Returns
+    -------
+    dict
+        ``value``, ``threshold`` [%], ``mean_20mm`` (kind -> [%]),
+        ``mean_unrestricted`` (kind -> [%]), ``joint_load_difference`` [%],
+        ``grf_difference`` [%] (the same measure between the two models'
+        GRFs), ``no_match_20mm``, ``matches_unrestricted``, ``loads_differ``.
+    """
+    th = match_threshold()
+    m20 = {k: float(_np.mean([best_row(st[k]["20 mm"])["objective"] for st in stored["stances"]]))
+           for k in ("rigid", "wobbling")}
+    mun = {k: float(_np.mean([best_row(st[k]["unrestricted"])["objective"] for st in stored["stances"]]))
+           for k in ("rigid", "wobbling")}
+    jl = float(_np.mean([r["largest"] for r in joint_loads["stances"]]))
+    gd = float(_np.mean([r["grf_rms"] for r in joint_loads["stances"]]))
+    a = all(v > th for v in m20.values())
+    b = mun[RUNNER_CLAIM_MODEL] <= th
+    c = jl > th
+    return {"value": bool(a and b and c), "threshold": th, "mean_20mm": m20, "mean_unrestricted": mun,
+            "joint_load_difference": jl, "grf_difference": gd, "no_match_20mm": a,
+            "matches_unrestricted": b, "loads_differ": c}
+
+
+def designed_joint_loads(stored: Mapping, target: _mt.StanceTarget, truth_res: _pl.PlanarResult,
+                         initial: Mapping) -> dict:
+    """Joint reaction loads of the best rigid fit of each limit against the truth's (designed experiment).
+
+    Returns
+    -------
+    dict
+        Condition -> :func:`joint_load_difference` (the rigid fit's against the truth's) [%],
+        with ``objective`` [%]; and ``best``: the condition of the lowest objective.
+    """
+    rigid = truth_res.model.rigid()
+    out = {}
+    for c in CONDITIONS:
+        row = best_row(stored["rigid"][c])
+        out[c] = {**joint_load_difference(row_simulation(row, rigid, target, initial), truth_res),
+                  "objective": row["objective"]}
+    out["best"] = min(CONDITIONS, key=lambda c: out[c]["objective"])
+    return out
+
+
+def runner_claims(runner: Runner | None, stored: Mapping | None = None) -> dict:
+    """Both claims decided on the runner (:func:`runner_ordering_decision`,
+    :func:`runner_internal_loading_decision`).
+
+    ``runner`` None: the stored fits and their stored joint loads, not
+    re-evaluated (no RBDS data).
+
+    Returns
+    -------
+    dict
+        ``ordering``, ``internal_loading`` (the decisions), ``joint_loads``, ``checked`` (bool).
+    """
+    if runner is None:
+        stored = runner_fits() if stored is None else stored
+        jl = stored["joint_loads"]
+    else:
+        stored = verified_runner_fits(runner, stored)
+        jl = runner_joint_loads(runner, stored)
+    return {"ordering": runner_ordering_decision(stored), "joint_loads": jl, "checked": runner is not None,
+            "internal_loading": runner_internal_loading_decision(stored, jl), "stored": stored}
+
+
+def _yn(x) -> str:
+    return "yes" if x else "no"
+
+
+@reproduces(ORDERING_ID, INTERNAL_LOADING_ID, chapter="pin-linked")
+def claims() -> Mapping[str, Outcome]:
+    """Decide Allen et al.'s two claims on the real runner AND on the designed experiment.
+
+    The runner is the one of the stored runner fits (the chapter's,
+    :data:`RUNNER`), passed explicitly; the designed experiment is
+    :func:`designed_experiment`'s.  How the two combine: a claim counts as
+    reproduced only if its stated test holds on both (each is a separate
+    test of the same claim; one that holds on one and fails on the other
+    is not reproduced, and the note says which held).
+
+    Returns
+    -------
+    dict
+        Both target ids -> :class:`~runimpact.book.scorecard.Outcome` (bool).
+    """
+    des = designed_experiment()
+    stored, runner = _load_stored_runner()
+    rc = runner_claims(runner, stored)
+    who = rc["stored"]["runner"]
+    o, il = rc["ordering"], rc["internal_loading"]
+    run_head = (f"REAL RUNNER ({who['subject']}, {who['speed']:g} m/s treadmill running, RBDS data; a running "
+                f"stance, not triple-jump phases; three training stances in place of the three phases"
+                + ("" if rc["checked"] else "; RBDS data not found: stored values, not re-evaluated") + "). ")
+    d_txt = {c: _fmt_list([1e3 * d for d in o["d_vertical"][c]]) for c in CONDITIONS}
+    run_o = (run_head + f"Test on the model with wobbling masses (Allen et al.'s structure): (a) mean best objective "
+             f"20 mm {o['best']['20 mm']:.1f} % > 40 mm {o['best']['40 mm']:.1f} % > unrestricted "
+             f"{o['best']['unrestricted']:.1f} % by more than {o['margin']:.2f} points (the searches' largest "
+             f"spread, at least {ORDER_MARGIN}): {_yn(o['ordered'])}; (b) every 20 mm fit reaches its limit "
+             f"(largest vertical compression {d_txt['20 mm']} mm): {_yn(o['hits_limit'])}; (c) every "
+             f"unrestricted fit compresses the foot beyond 40 mm ({d_txt['unrestricted']} mm): "
+             f"{_yn(o['needs_more_than_40mm'])}. Holds on the runner: {_yn(o['value'])}.")
+    run_il = (run_head + f"Test: (a) neither pin-linked model matches the GRF with the 20 mm foot (mean best "
+              f"objective above Allen et al.'s scale of a match, {il['threshold']:.1f} %, the largest score of "
+              f"their 'best match' fits): rigid {il['mean_20mm']['rigid']:.1f} %, with wobbling masses "
+              f"{il['mean_20mm']['wobbling']:.1f} %: {_yn(il['no_match_20mm'])}; (b) the model with wobbling "
+              f"masses matches with the foot unrestricted ({il['mean_unrestricted']['wobbling']:.1f} %): "
+              f"{_yn(il['matches_unrestricted'])}; (c) the two models matched without a limit disagree on the "
+              f"joint reaction forces (hip, knee, ankle; largest RMS difference in % of the peak) by more than "
+              f"the scale of a match: {il['joint_load_difference']:.1f} % (their GRFs differ by "
+              f"{il['grf_difference']:.1f} % by the same measure): {_yn(il['loads_differ'])}. No internal load "
+              f"is measured, so (c) asks whether matching the GRF fixes the internal loads. Holds on the "
+              f"runner: {_yn(il['value'])}.")
+    out = {}
+    for tid, run_ok, run_note in ((ORDERING_ID, o["value"], run_o), (INTERNAL_LOADING_ID, il["value"], run_il)):
+        des_ok = bool(des[tid].value)
+        both = bool(run_ok and des_ok)
+        if run_ok == des_ok:
+            verdict = f"holds on both: reproduced." if both else "fails on both: not reproduced."
+        else:
+            verdict = (f"holds on the {'runner' if run_ok else 'designed experiment'} but not on the "
+                       f"{'designed experiment' if run_ok else 'runner'}: not reproduced (the claim counts "
+                       f"as reproduced only where every stated test holds).")
+        out[tid] = Outcome(both, f"Two tests of the claim, combined: it counts as reproduced only if it holds on "
+                                 f"both. {run_note} || {des[tid].note} || Verdict: {verdict}")
+    return out
+
+
 __all__ += ["COMPRESSION_ID", "RUNNER_FILE", "RUNNER", "RUNNER_SPLIT", "RUNNER_SETTINGS",
             "RUNNER_REDUCED_SETTINGS", "RUNNER_DT", "Runner", "runner_from_trials", "load_runner",
             "runner_body", "runner_stance", "runner_stances", "runner_stance_fits", "write_runner_fits",
             "runner_fits", "evaluate_params", "held_out_evaluation", "held_out_fits",
             "RUNNER_VELOCITY_SPREAD", "RUNNER_HELD_OUT_SETTINGS", "runner_tables", "runner_summary",
-            "runner_reduced_check", "runner_study"]
+            "runner_reduced_check", "runner_study", "RUNNER_FOOT_BOUNDS", "RUNNER_WOBBLING_BOUNDS",
+            "RUNNER_SETS", "impulse_velocity", "velocity_correction", "JOINTS", "row_simulation",
+            "joint_load_difference", "runner_joint_loads", "verified_runner_fits", "RUNNER_CLAIM_MODEL",
+            "runner_ordering_decision", "runner_internal_loading_decision", "designed_joint_loads",
+            "runner_claims", "claims"]

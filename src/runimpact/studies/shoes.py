@@ -915,7 +915,7 @@ def mh_slopes() -> dict[str, float]:
     return dict(zip(("softer", "normal", "harder"), (float(v) for v in values)))
 
 #: Conditions assumed for Miller & Hamill's heel-element impact test.  The
-#: seed does not state them: it says the slopes "approximate the 'soft' and
+#: paper does not state them: it says the slopes "approximate the 'soft' and
 #: 'hard' force-deformation slopes from impact tests of commercial running
 #: shoes (Aerts and de Clercq 1993)", so the test is taken to be that
 #: pendulum impact (mass [kg], velocity [m/s]).
@@ -1302,7 +1302,7 @@ class ShoeExplorer:
 def pendulum_setup_check() -> Mapping[str, Outcome]:
     """The pendulum impact test of Wright et al. (1998, Fig. 2) with the Table 2 shoes.
 
-    The seed gives the set-up (11.615 kg, 0.96 m/s, 32.2 cm^2) and Table 2
+    The paper gives the set-up (11.615 kg, 0.96 m/s, 32.2 cm^2) and Table 2
     but no number read from the curves of Fig. 2, so the curves cannot be
     compared with the published ones: this is a qualitative check, and its
     status is ``not-yet``, never ``reproduced``.  The value holds what is
@@ -1339,7 +1339,7 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
     compare = (f"peak forces {min(df):+.0f} to {max(df):+.0f} % and largest deformations "
                f"{min(dx):+.0f} to {max(dx):+.0f} % relative to Wright's")
     note = ("Value: F_max hard [N] / x_max hard [mm] / F_max soft [N] / x_max soft [mm]. "
-            "Qualitative check only: the seed gives no number read from Fig. 2, so the simulated curves "
+            "Qualitative check only: the paper's text gives no number read from Fig. 2, so the simulated curves "
             "cannot be compared with the published ones. Set-up reproduced: one-body horizontal pendulum "
             f"(no gravity), {PENDULUM_MASS} kg at {PENDULUM_VELOCITY} m/s, Table 2 laws with f = 1 (the "
             "parameters describe the pendulum test; eqn (2) as printed would give "

@@ -92,6 +92,7 @@ References
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
@@ -103,7 +104,7 @@ from ..catalogue import model as catalogue_model
 from ..constants import G
 from ..book import scorecard
 from ..models import MSDModel, with_gravity
-from ..simulate import SimulationResult, simulate, sweep
+from ..simulate import PhysicsWarning, SimulationResult, simulate, sweep
 from ..checks import nonnegative as _nonnegative, positive as _positive
 
 __all__ = [
@@ -142,6 +143,7 @@ __all__ = [
     "LowestThreshold",
     "lowest_threshold",
     "TwoBodyExplorer",
+    "comparison",
 ]
 
 #: Simulated time after touchdown [s]: long enough for every take-off of the
@@ -1286,3 +1288,82 @@ class TwoBodyExplorer:
         return {"x": 1e3 * t, "curves": {"vertical GRF": f / self.body_weight},
                 "metrics": dict(zip(self.METRICS, (s.impact_bw, s.impact_ms, s.active_bw, s.active_ms,
                                                    s.stance_ms, s.touchdown_bw, zeta1)))}
+
+
+# ---------------------------------------------------------------------------
+# published vs reproduced
+# ---------------------------------------------------------------------------
+
+_TITLES = {"mizrahi-susak": "Mizrahi & Susak", "ozguven-berme": "Özgüven & Berme",
+           "derrick": "Derrick et al.", "kim": "Kim et al.", "yue-mester-3": "Yue & Mester"}
+
+
+def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
+    """The chapter's published-vs-reproduced rows (:class:`runimpact.book.report.ComparisonRow`).
+
+    What the review (sections 2.2, 2.2.2, eq 10, Table 2) and Derrick et
+    al.'s original quantify for these models, against the simulations of
+    this module, each with its verdict: the stated mass ratios against
+    Table 2 (:func:`mass_ratio_check`), Özgüven & Berme's ``c2`` from eq 10
+    (:func:`eq10_check`), Derrick et al.'s measured ranges
+    (:func:`derrick_comparison`), Kim et al.'s printed ``k1``
+    (:func:`static_compression`), Yue & Mester's wobbling-mass statement
+    (:func:`upper_body_load`, a landing) and the review's "impact and active
+    peak" statement for each model as published.
+
+    Returns
+    -------
+    list of ComparisonRow
+    """
+    from ..book.report import ComparisonRow
+
+    rows = []
+    for c in mass_ratio_check():
+        rows.append(ComparisonRow(_TITLES[c["model"]], "review 2.2.2: " + c["statement"],
+                                  f"{c['stated']:.4g}", f"{c['printed']:.4g} (Table 2)",
+                                  "consistent" if c["agrees"] else "inconsistent", c["note"]))
+    chk = eq10_check()
+    rows.append(ComparisonRow(_TITLES["ozguven-berme"], "review eq 10: c2 with ζ = 0.5",
+                              f"{chk['printed'] / 1e3:.2f} kN s/m",
+                              f"{chk['uncoupled'] / 1e3:.3f} kN s/m",
+                              "reproduced" if round(chk["uncoupled"] / 1e3, 2) == chk["printed"] / 1e3
+                              else "differs",
+                              "with ω = √(k2/m2), not a coupled mode of the two-body model"))
+    der, der_rows = derrick_comparison(t_end=t_end, dt=dt)
+    for r in der_rows:
+        rows.append(ComparisonRow(_TITLES["derrick"], "original: measured " + r["quantity"],
+                                  f"{r['low']:g}–{r['high']:g}",
+                                  format(r["model"], ".0f" if "ms" in r["quantity"] else ".2f"),
+                                  "inside" if r["inside"] else "outside",
+                                  "model as published (touchdown 0.73 / 0.66 m/s)"))
+    kim = catalogue_model("kim")
+    sag = static_compression(kim)
+    rows.append(ComparisonRow(_TITLES["kim"], f"Table 2: k1 = {kim.params['k1'] / 1e3:g} kN/m",
+                              "carries the body", f"static compression {sag:.1f} m", "implausible",
+                              "a typo (inferred); the chapter simulates two readings"))
+    upper = {shoe: upper_body_load(shoe, dt=dt) for shoe in ("hard", "soft")}
+    for shoe, d in upper.items():
+        d3, d4 = d["yue-mester-3"], d["liu-nigg"]
+        rows.append(ComparisonRow(
+            _TITLES["yue-mester-3"],
+            f"review 2.2: the wobbling mass 'considerably reduces the loads' of the upper rigid mass "
+            f"({shoe} shoe)", "considerable reduction",
+            f"force {100 * (d4['force'] / d3['force'] - 1):+.1f} %, deceleration "
+            f"{100 * (d4['deceleration'] / d3['deceleration'] - 1):+.0f} %", "partly",
+            "in a landing, not the whole-body vibration of the original (see the vibrations chapter)"))
+    readings = mizrahi_readings("A", t_end=t_end, dt=dt) + mizrahi_readings("B", t_end=t_end, dt=dt)
+    oz = {z: s_ for z, _, _, s_ in ozguven_cases((0.3,), t_end=t_end, dt=dt)}
+    with warnings.catch_warnings():
+        # The printed k1 lets the body sink more than a metre: the row above says so.
+        warnings.simplefilter("ignore", PhysicsWarning)
+        kim_pr = run(kim, t_end=t_end, dt=dt)[1]
+    two = {"Mizrahi & Susak (any reading)": any(rd.summary.two_peaks for rd in readings),
+           "Özgüven & Berme (ζ1 = 0.3)": oz[0.3].two_peaks, "Derrick et al.": der.two_peaks,
+           "Kim et al. (printed k1)": kim_pr.two_peaks,
+           "Yue & Mester (hard shoe)": upper["hard"]["yue-mester-3"]["summary"].two_peaks}
+    rows.append(ComparisonRow("all five", "review 2.2: multi-body models give an impact and an "
+                              "active peak", "two peaks",
+                              ", ".join(f"{k}: {'yes' if v else 'no'}" for k, v in two.items()),
+                              "for every model" if all(two.values()) else "not for every model",
+                              "each model as published"))
+    return rows

@@ -98,6 +98,7 @@ __all__ = [
     "SoftTissueVibration",
     "soft_tissue_vibration",
     "TransmissibilityExplorer",
+    "comparison",
 ]
 
 #: Platform frequencies of the chapter's plots, f [Hz] (log-spaced, 1--100 Hz).
@@ -630,3 +631,60 @@ class TransmissibilityExplorer:
                 float(sub.damping_ratios[0]), float(T[j, 1]), float(self.f[j]), a3,
                 1e3 * rel, load))),
         }
+
+
+# ---------------------------------------------------------------------------
+# published vs reproduced
+# ---------------------------------------------------------------------------
+
+
+def comparison() -> list:
+    """The chapter's published-vs-reproduced rows (:class:`runimpact.book.report.ComparisonRow`).
+
+    The review reports Yue & Mester's results and those of the active
+    models without numbers; each row is one of its statements, checked by
+    the computations of this module: the platform models' parameters and
+    natural frequencies (:func:`platform_modes`), the wobbling-mass claim
+    (:func:`wobbling_mass_claim`), the dependence of the soft-tissue
+    vibration on the shoe (:func:`soft_tissue_vibration`) and the damping
+    of the wobbling subsystem (:func:`wobbling_subsystem`).
+
+    Returns
+    -------
+    list of ComparisonRow
+    """
+    from ..book.report import ComparisonRow
+    from ..catalogue import model as catalogue_model
+
+    modes4, modes3 = platform_modes(platform_model(4)), platform_modes(platform_model(3))
+    claim = wobbling_mass_claim()
+    hard, soft = soft_tissue_vibration("hard"), soft_tissue_vibration("soft")
+    sub = wobbling_subsystem(catalogue_model("liu-nigg"))
+    z_sub = float(sub.damping_ratios[0])
+    gain = hard.amplitude / soft.amplitude - 1
+    return [
+        ComparisonRow("Yue & Mester", "review 2.2.2: the LN parameter values are used",
+                      "the LN values", "natural frequencies on the platform "
+                      + ", ".join(f"{x:.2f}" for x in modes4.frequencies) + " Hz (four-body), "
+                      + ", ".join(f"{x:.2f}" for x in modes3.frequencies) + " Hz (three-body)",
+                      "computed", "no published frequency to compare with"),
+        ComparisonRow("Yue & Mester", "review 2.2: the upper wobbling mass 'considerably reduces the "
+                      "loads sustained by the upper-body rigid mass'", "considerable reduction",
+                      f"reduced above {claim.reduced_from:.1f} Hz; ≥ {100 * claim.threshold:.0f} % only at "
+                      f"{claim.considerable[0]:.1f}–{claim.considerable[1]:.1f} Hz (at most "
+                      f"{100 * claim.max_reduction:.0f} %); {100 * claim.band_reduction[0]:.0f}–"
+                      f"{100 * claim.band_reduction[1]:.0f} % at {claim.band[0]:g}–{claim.band[1]:g} Hz",
+                      "holds" if claim.holds else "does not hold",
+                      f"load: force of k1, c1, k3 on m3; tested over the training band "
+                      f"{claim.band[0]:g}–{claim.band[1]:g} Hz"),
+        ComparisonRow("Liu & Nigg (passive)", "review 3: a passive model's vibration level changes "
+                      "significantly with the footwear", "changes with the shoe",
+                      f"Λ = {1e3 * hard.amplitude:.2f} mm hard, {1e3 * soft.amplitude:.2f} mm soft "
+                      f"({100 * gain:+.0f} %); dominant frequency {hard.dominant_frequency:.0f} / "
+                      f"{soft.dominant_frequency:.0f} Hz", "consistent" if gain > 0.1 else "not shown",
+                      f"Λ over the first {1e3 * hard.window:.0f} ms after touchdown, 0.6 m/s"),
+        ComparisonRow("Liu & Nigg (passive)", "review 3: soft-tissue vibrations in running are heavily "
+                      "damped", "heavily damped",
+                      f"lower wobbling subsystem ζ = {z_sub:.2f}", "consistent" if z_sub > 0.5 else "not shown",
+                      "overdamped already without muscle tuning" if z_sub > 1 else ""),
+    ]

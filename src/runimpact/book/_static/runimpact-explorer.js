@@ -273,7 +273,7 @@
     }
   }
 
-  function simMetrics(sim, run, names, rule, bw) {
+  function simMetrics(sim, run, names, rule, bw, G0) {
     var out = {};
     var t = run.t, f = run.grf, n = t.length;
     var fmax = -Infinity;
@@ -284,6 +284,10 @@
     var xmax = -Infinity;
     for (i = 0; i < n; i++) { if (run.x[i][0] > xmax) { xmax = run.x[i][0]; } }
     out["max displacement (mm)"] = 1e3 * xmax;
+    var amin = Infinity;                  // deceleration = upward = -a (a is downward)
+    for (i = 0; i < n; i++) { if (run.a1[i] < amin) { amin = run.a1[i]; } }
+    out["max deceleration of m1 (g)"] = -amin / G0;
+    out["GRF at touchdown (BW)"] = f[0] / bw;
     if (fmax > 0) {
       var ip = sim.impactPeak(t, f, {rule: rule});
       var ap = sim.activePeak(t, f, ip);
@@ -316,12 +320,25 @@
       return;
     }
     root.setAttribute("data-rie-mounted", "1");
-    var select = root.querySelector("select.rie-select");
+    var selects = root.querySelectorAll("select.rie-select");
     var sliders = root.querySelectorAll("input.rie-slider");
     var outputs = root.querySelectorAll("output.rie-value");
     var cells = root.querySelectorAll("td.rie-metric");
     var clipId = (root.id || "rie") + "-clip";
     var updates = 0;
+
+    /* The model the dropdowns select (index into data.models), or -1. */
+    function choice() {
+      if (!selects.length) { return data.defaultChoice; }
+      for (var m = 0; m < data.combos.length; m++) {
+        var same = true;
+        for (var d = 0; d < selects.length; d++) {
+          if (data.combos[m][d] !== parseInt(selects[d].value, 10)) { same = false; break; }
+        }
+        if (same) { return m; }
+      }
+      return -1;
+    }
     var now = (window.performance && window.performance.now) ?
       function () { return window.performance.now(); } : function () { return Date.now(); };
 
@@ -341,12 +358,16 @@
 
     /* Simulate at the current controls; returns {run, p, values}. */
     function compute() {
-      var ci = select ? parseInt(select.value, 10) : data.defaultChoice;
+      var ci = choice();
+      if (ci < 0) {
+        return {run: {ok: false, message: "no model for this combination of options"},
+                values: null, choice: ci};
+      }
       var p = params(ci), model = models[ci];
       var s = data.settings;
       var run = sim.simulate(model, p, {tEnd: data.tEnd, dt: s.dt, rtol: s.rtol, atol: s.atol,
                                         hMax: s.hMax});
-      var values = run.ok ? simMetrics(sim, run, data.metrics, data.rule, run.bodyWeight) : null;
+      var values = run.ok ? simMetrics(sim, run, data.metrics, data.rule, run.bodyWeight, model.G) : null;
       return {run: run, p: p, values: values, choice: ci};
     }
 
@@ -409,7 +430,8 @@
 
     var last = null;
     function state() {
-      var parts = [select ? select.value : ""];
+      var parts = [];
+      for (var d = 0; d < selects.length; d++) { parts.push(selects[d].value); }
       for (var c = 0; c < sliders.length; c++) { parts.push(sliders[c].value); }
       return parts.join("|");
     }

@@ -307,22 +307,22 @@
     var m = run.t.length, no = model.outputs.length;
     var cols = [], k;
     for (k = 0; k < no; k++) { cols.push(new Float64Array(m)); }
-    var o = new Float64Array(no);
-    var x = [];
-    var fMax = -Infinity;
+    var o = new Float64Array(no), dy = new Float64Array(model.nState);
+    var x = [], a1 = new Float64Array(m);
+    var fMax = -Infinity, finite = true;
     for (i = 0; i < m; i++) {
       model.out(run.y[i], p, o);
-      for (k = 0; k < no; k++) { cols[k][i] = o[k]; }
+      for (k = 0; k < no; k++) { cols[k][i] = o[k]; if (!isFinite(o[k])) { finite = false; } }
       if (o[0] > fMax) { fMax = o[0]; }
+      model.rhs(0.0, run.y[i], p, dy);          // accelerations, as runimpact.simulate
+      for (k = n; k < 2 * n; k++) { if (!isFinite(dy[k])) { finite = false; } }
+      a1[i] = dy[n];
       x.push(run.y[i].subarray(0, n));
     }
-    for (i = 0; i < m; i++) {
-      for (k = 0; k < no; k++) {
-        if (!isFinite(cols[k][i])) {
-          out.ok = false; out.status = -3; out.message = STATUS_MESSAGES["-3"];
-          return out;
-        }
-      }
+    if (!finite) {
+      out.ok = false; out.status = -3;
+      out.message = "the outputs are not finite (a singular configuration)";
+      return out;
     }
     if (run.peak[0] > 0 && fMax < (1 - PEAK_RESOLUTION) * run.peak[0]) {
       out.ok = false; out.status = -5; out.message = STATUS_MESSAGES["-5"];
@@ -332,6 +332,7 @@
     for (k = 0; k < no; k++) { out.outputs[model.outputs[k]] = cols[k]; }
     out.grf = cols[0];
     out.x = x;
+    out.a1 = a1;
     return out;
   }
 
