@@ -76,3 +76,22 @@ def test_bad_subject_is_named():
         tl.subject_wobbling("male", "thigh")
     with pytest.raises(ValueError, match="segment"):
         tl.subject_wobbling(tl.SUBJECTS[0], "hat")
+
+
+def test_comparison_rows():
+    from runimpact.book.report import ComparisonRow
+    rows = tl.comparison()
+    assert all(isinstance(r, ComparisonRow) for r in rows) and len(rows) == 4
+    # the literal B9 shortens under a lengthening load; the adopted reading lengthens at the same speed
+    assert tl.literal_eccentric_velocity(1.2) < 0
+    p = tl._mu.opensim_parameters("soleus")
+    assert tl._mu.cc_velocity(1.2 * p.f_max, p.f_max, p.l_opt) == pytest.approx(-tl.literal_eccentric_velocity(1.2))
+    with pytest.raises(ValueError, match="force_ratio"):
+        tl.literal_eccentric_velocity(0.9)
+
+
+def test_chapter_page_has_its_label():
+    from runimpact.book import report
+    page = report.chapter_page(tl.CHAPTER)
+    assert page is not None and page["href"] == "tibial-loading.html#tibial-loading-published-vs-reproduced"
+    assert page["title"] == "Cushioning and tibial loading (Miller & Hamill 2009)"

@@ -58,9 +58,9 @@ The paper prints the damping rates in "Hz".  Two readings:
     that loses 1 - exp(-sigma / f_DN) = 72--88 % of its amplitude a cycle,
     as the damped soft-tissue vibrations whose frequencies were measured.
 ``"Hz"``
-    sigma in cycles per second, decay rate ``2 pi sigma``: zeta = 0.79--0.91.
-    The amplitude would fall by a factor exp(2 pi sigma / f_DN) of 10^4 to
-    10^6 in one damped period: no oscillation whose frequency could be
+    sigma in cycles per second, decay rate ``2 pi sigma``: zeta = 0.79--0.90.
+    The amplitude would fall by a factor exp(2 pi sigma / f_DN) of 3 10^3
+    to 6 10^5 in one damped period: no oscillation whose frequency could be
     measured.
 
 Masses come from de Leva (1996) (:mod:`runimpact.anthropometry`), as in the
@@ -338,8 +338,8 @@ def segment_mass(body_mass, segment: str, sex: str = "male") -> float:
 
 def wobbling_mass(body_mass, segment: str, sex: str = "male") -> float:
     """The wobbling part of a segment, fraction x de Leva mass [kg] (:data:`MH09_WOBBLING_FRACTIONS`)."""
-    return MH09_WOBBLING_FRACTIONS[segment] * segment_mass(body_mass, segment, sex) if segment in \
-        MH09_WOBBLING_FRACTIONS else segment_mass(body_mass, segment, sex)
+    total = segment_mass(body_mass, segment, sex)      # checks the arguments
+    return MH09_WOBBLING_FRACTIONS[segment] * total
 
 
 def identify_segment(body_mass, segment: str, sex: str = "male", *, sigma_unit: str = "1/s",

@@ -43,11 +43,12 @@ from typing import Mapping
 
 from .. import muscles as _mu
 from .. import wobbling as _wb
+from ..book.report import ComparisonRow
 from ..book.scorecard import Outcome, reproduces
 
 __all__ = ["CHAPTER", "SEC_ID", "WOBBLE_IDS", "SUBJECTS", "Subject", "sec_force_at_four_percent",
            "subject_wobbling", "wobble_values", "wobble_checks", "wobble_outcome", "sec_check",
-           "wobbling_check", "wobble_table"]
+           "wobbling_check", "wobble_table", "literal_eccentric_velocity", "comparison"]
 
 #: The chapter (``book/tibial-loading.ipynb``).
 CHAPTER = "tibial-loading"
@@ -215,3 +216,73 @@ def wobble_table(subjects=SUBJECTS) -> list[list]:
                 rows.append([s.label, seg, d, c.mass, c.f_dn, c.sigma, c.zeta, paper[d].zeta, hz[d].zeta,
                              c.f_n, c.k / 1e3, c.c])
     return rows
+
+
+def literal_eccentric_velocity(force_ratio: float, p: _mu.MuscleParameters | None = None) -> float:
+    """CC velocity [m/s] of B9--B10 read literally (denominator ``F_m - C_S F_ov``) at A = 1, F_L = 1.
+
+    Parameters
+    ----------
+    force_ratio : float
+        F_m / F_ov [-], between 1 and C_S (a lengthening load).
+    p : MuscleParameters, optional
+        The muscle (default: gait10dof18musc's soleus with the fallbacks).
+    """
+    p = p or _mu.opensim_parameters("soleus")
+    r = float(force_ratio)
+    if not 1.0 < r < p.plateau:
+        raise ValueError(f"force_ratio must lie between 1 and the plateau {p.plateau}, got {force_ratio!r}")
+    fov = p.f_max
+    a = p.a_rel * p.f_max
+    b = p.b_rel * p.l_opt
+    s = b * (p.plateau * fov - fov) / (fov + a)
+    f = r * fov
+    return s * (f - fov) / (f - p.plateau * fov)
+
+
+def comparison() -> list[ComparisonRow]:
+    """The chapter's checks of printed statements that have no target of their own.
+
+    Returns
+    -------
+    list of ComparisonRow
+        B9--B10 as printed (the sign), the unit of C_K, the printed A2 and
+        its iteration, the unit of sigma.
+    """
+    p = _mu.opensim_parameters("soleus")
+    v_lit = literal_eccentric_velocity(1.2, p)
+    v_adopted = _mu.cc_velocity(1.2 * p.f_max, p.f_max, p.l_opt)
+    slopes = _mu.force_velocity_slopes(p.f_max, p.l_opt)
+    thigh = wobble_checks("thigh")
+    calf = wobble_checks("calf")
+    z_cf = [_wb.damping_ratio(*_wb.MH09_VIBRATION[s][d]) for s in _wb.MH09_VIBRATION for d in _wb.DIRECTIONS]
+    z_hz = [_wb.damping_ratio(f, 2 * math.pi * sg) for s in _wb.MH09_VIBRATION
+            for f, sg in _wb.MH09_VIBRATION[s].values()]
+    return [
+        ComparisonRow(
+            "Hill muscle", "Appendix B, eqs B9-B10: eccentric force-velocity, as printed",
+            "v = S (F - F_ov)/(F - C_S F_ov), S = b (C_S F_ov - F_ov)/(F_ov + a)",
+            f"at F = 1.2 F_ov (soleus, A = 1): v = {v_lit / p.l_opt:.2f} L_o/s, shortening under a "
+            f"lengthening load; adopted (C_S F_ov - F): v = +{v_adopted / p.l_opt:.2f} L_o/s",
+            "inconsistent (sign)",
+            f"the adopted reading is value- and slope-continuous at v = 0 (dv/dF = "
+            f"{slopes['concentric']:.3g} m/(s N) on both sides); the literal one flips the slope's sign"),
+        ComparisonRow(
+            "Hill muscle", "Appendix B.5: the SEC's scaling coefficient", f"C_K = {_mu.SEC_CK:g} N",
+            "C_K multiplies F_o in B12 (F_m = F_o FDL): dimensionless", "unit inconsistent",
+            "the value is used as printed, without a unit"),
+        ComparisonRow(
+            "wobbling masses", "Appendix A, eq A2 with f_N, iterated with A3",
+            "zeta approximated iteratively (values not printed)",
+            f"converges to the root of the printed system; zeta {100 * thigh['zeta_gap']:.1f} % (thigh) and "
+            f"{100 * calf['zeta_gap']:.1f} % (calf) below the closed form; decay {100 * thigh['decay_gap']:.1f} "
+            f"and {100 * calf['decay_gap']:.1f} % slower than sigma",
+            "approximate", "the chapter carries the closed form zeta = sigma/sqrt(sigma^2 + (2 pi f_DN)^2)"),
+        ComparisonRow(
+            "wobbling masses", "Appendix A: the damping rates' unit", "printed in Hz",
+            f"read as 1/s: zeta {min(z_cf):.2f}-{max(z_cf):.2f}; read as Hz (decay 2 pi sigma): zeta "
+            f"{min(z_hz):.2f}-{max(z_hz):.2f}",
+            "read as 1/s",
+            "A2 adds sigma^2 to (2 pi f)^2, so sigma has the unit of an angular frequency; the Hz reading "
+            "leaves no measurable oscillation"),
+    ]
