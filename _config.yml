@@ -91,6 +91,10 @@ sphinx:
       - sphinx.ext.intersphinx
       - sphinx_design
       - sphinx_book_theme
+      # Exercises and solutions (the chapters' {exercise}, {solution-start}
+      # and {solution-end}); the teacher's build drops the solutions in
+      # runimpact_book (hide_solutions would leave a gated solution's cells).
+      - sphinx_exercise
       - runimpact_book
       - sphinx_comments
       - sphinxcontrib.bibtex

@@ -39,6 +39,26 @@ from pages that render no widget view.  On pages that
 do, it sets ``window.__jupyter_widgets_assets_path__`` so that the manager
 finds its icon fonts in ``_static/vendor/html-manager/``.
 
+Download and run a chapter
+--------------------------
+Every page made from a notebook gets a collapsed note, right under its
+title, that says how to run the chapter outside the repository: download the
+notebook and the library's wheel from the book, ``pip install`` the wheel
+with the ``lab`` extra (JupyterLab and jupyterlab-myst), fetch the RBDS
+trials with :func:`runimpact.data.download` where the chapter reads them,
+and open it in JupyterLab.  At ``build-finished`` the extension writes
+
+* ``downloads/<chapter>.ipynb``: the student's notebook
+  (:func:`runimpact.book.exercises.student_notebook`: statements,
+  placeholders and checks, no solution), and the same file over the page
+  source ``_sources/<docname>.ipynb`` that the theme's download button
+  serves, so no download carries the solutions;
+* ``downloads/runimpact-<version>-py3-none-any.whl``: the package, built from
+  a copy of ``src/`` (``pip wheel --no-deps``), with everything a chapter
+  needs but the RBDS data (the targets table, the explorer's JavaScript, the
+  stored fits).  ``RUNIMPACT_BOOK_WHEEL=0`` skips it (the note then says to
+  install from the repository).
+
 Offline assets
 --------------
 At ``builder-inited`` the extension warns (an error under ``-W``) if the
@@ -50,6 +70,11 @@ from __future__ import annotations
 
 import json
 import os
+import posixpath
+import shutil
+import subprocess
+import sys
+import tempfile
 from pathlib import Path
 
 from docutils import nodes
@@ -167,6 +192,142 @@ def _on_html_page_context(app: Sphinx, pagename, templatename, context, doctree)
     )
 
 
+DOWNLOADS = "downloads"
+_ROOT = Path(__file__).resolve().parents[2]
+
+
+def _version() -> str:
+    import tomllib
+
+    try:
+        return tomllib.loads((_ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["version"]
+    except (OSError, KeyError, ValueError):
+        return "0"
+
+
+def wheel_name() -> str:
+    """File name of the package's wheel that the book publishes."""
+    return f"runimpact-{_version()}-py3-none-any.whl"
+
+
+def _wheel_enabled() -> bool:
+    return os.environ.get("RUNIMPACT_BOOK_WHEEL", "1").strip().lower() not in {"0", "false", "no"}
+
+
+def _uses_rbds(nb_path: Path) -> bool:
+    try:
+        nb = json.loads(nb_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    code = "\n".join("".join(c.get("source", "")) for c in nb.get("cells", [])
+                     if c.get("cell_type") == "code")
+    return any(key in code for key in ("RBDS", "rbds", "load_forces", "data.stances",
+                                       "mean_stance", "load_markers", "load_static"))
+
+
+def run_note(docname: str, nb_path: Path, *, wheel: bool) -> nodes.Element:
+    """The collapsed "Download and run this chapter" note of a notebook page."""
+    stem = posixpath.basename(docname)
+    here = posixpath.dirname(docname)
+    nb_link = posixpath.relpath(f"{DOWNLOADS}/{stem}.ipynb", here or ".")
+    whl = wheel_name()
+    whl_link = posixpath.relpath(f"{DOWNLOADS}/{whl}", here or ".")
+    note = nodes.admonition(classes=["runimpact-run", "dropdown", "tip"])
+    note += nodes.title(text="Download and run this chapter")
+    p = nodes.paragraph()
+    p += nodes.Text("Download the notebook ")
+    p += nodes.reference("", f"{stem}.ipynb", refuri=nb_link)
+    p += nodes.Text(" (its exercises come without their solutions)")
+    if wheel:
+        p += nodes.Text(" and the library, ")
+        p += nodes.reference("", whl, refuri=whl_link)
+    p += nodes.Text(", into one folder. Then, in a terminal in that folder (Python 3.10 or newer):")
+    note += p
+    install = f'pip install "{whl}[lab]"' if wheel else \
+        'pip install "path/to/runimpact[lab]"   # a clone of the repository'
+    lines = ["python -m venv .venv",
+             ". .venv/bin/activate        # Windows: .venv\\Scripts\\activate",
+             install]
+    if _uses_rbds(nb_path):
+        lines.append('python -c "import runimpact.data; runimpact.data.download()"'
+                     "   # the RBDS trials this chapter reads")
+    lines.append(f"jupyter lab {stem}.ipynb")
+    block = nodes.literal_block("\n".join(lines), "\n".join(lines))
+    block["language"] = "bash"
+    note += block
+    tail = nodes.paragraph()
+    tail += nodes.Text(
+        "JupyterLab renders the chapter's MyST markup (exercises, math, references) through "
+        "jupyterlab-myst, which the lab extra installs. Run the cells in order; each "
+        "exercise's check cell tells you what is still wrong with your answer.")
+    if _uses_rbds(nb_path):
+        tail += nodes.Text(
+            " The download puts the measured running trials (Fukuchi, Fukuchi & Duarte 2017, "
+            "figshare doi:10.6084/m9.figshare.4543435) in your cache directory, checked against "
+            "the record's checksums; to use a copy you already have, set RUNIMPACT_DATA to its "
+            "folder instead.")
+    note += tail
+    return note
+
+
+def _insert_run_note(app: Sphinx, doctree: nodes.document) -> None:
+    docname = app.env.docname
+    path = Path(app.env.doc2path(docname))
+    if path.suffix != ".ipynb":
+        return
+    section = next(iter(doctree.findall(nodes.section)), None)
+    if section is None:
+        return
+    idx = next((i for i, ch in enumerate(section.children) if isinstance(ch, nodes.title)), -1)
+    section.insert(idx + 1, run_note(docname, path, wheel=app.config.runimpact_wheel))
+
+
+def _build_wheel(dest: Path) -> Path:
+    """``pip wheel --no-deps`` of a copy of the package's sources into ``dest``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        t = Path(tmp)
+        shutil.copy(_ROOT / "pyproject.toml", t)
+        shutil.copy(_ROOT / "README.md", t)
+        shutil.copytree(_ROOT / "src", t / "src", ignore=shutil.ignore_patterns(
+            "__pycache__", "*.egg-info", "*.nbi", "*.nbc"))
+        proc = subprocess.run(
+            [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation",
+             "-w", str(t / "dist"), str(t)], capture_output=True, text=True, timeout=600)
+        if proc.returncode != 0:
+            raise RuntimeError(proc.stderr[-2000:] or proc.stdout[-2000:])
+        built = next((t / "dist").glob("runimpact-*.whl"))
+        dest.mkdir(parents=True, exist_ok=True)
+        target = dest / wheel_name()
+        shutil.copy(built, target)
+        return target
+
+
+def _on_build_finished(app: Sphinx, exception) -> None:
+    if exception is not None or app.builder.format != "html":
+        return
+    from runimpact.book.exercises import student_notebook
+
+    out = Path(app.outdir)
+    downloads = out / DOWNLOADS
+    downloads.mkdir(parents=True, exist_ok=True)
+    for docname in sorted(app.env.found_docs):
+        path = Path(app.env.doc2path(docname))
+        if path.suffix != ".ipynb":
+            continue
+        nb = student_notebook(json.loads(path.read_text(encoding="utf-8")))
+        text = json.dumps(nb, indent=1, ensure_ascii=False) + "\n"
+        (downloads / f"{posixpath.basename(docname)}.ipynb").write_text(text, encoding="utf-8")
+        source = out / "_sources" / f"{docname}.ipynb"
+        if source.is_file():
+            source.write_text(text, encoding="utf-8")
+    if app.config.runimpact_wheel:
+        try:
+            _build_wheel(downloads)
+        except (RuntimeError, OSError, StopIteration, subprocess.SubprocessError) as exc:
+            logger.warning("runimpact: could not build the package's wheel for the book: %s", exc,
+                           type="runimpact", subtype="wheel")
+
+
 def _on_config_inited(app: Sphinx, config) -> None:
     if config.runimpact_solutions:
         return
@@ -197,6 +358,9 @@ def _on_builder_inited(app: Sphinx) -> None:
 
 def setup(app: Sphinx) -> dict:
     app.add_config_value("runimpact_solutions", _solutions_default(), "env", [bool])
+    app.add_config_value("runimpact_wheel", _wheel_enabled(), "env", [bool])
+    app.connect("doctree-read", _insert_run_note)
+    app.connect("build-finished", _on_build_finished)
     app.connect("config-inited", _on_config_inited)
     app.connect("doctree-read", _on_doctree_read)
     app.connect("builder-inited", _on_builder_inited)
