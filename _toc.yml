@@ -23,10 +23,15 @@ parts:
     numbered: true
     chapters:
       - file: book/shoes
-  - caption: Segmented models
+  - caption: Active models
+    numbered: true
+    chapters:
+      - file: book/active-models
+  - caption: Segmented and musculoskeletal models
     numbered: true
     chapters:
       - file: book/pin-linked
+      - file: book/tibial-loading
   - caption: Back matter
     chapters:
       - file: book/references
