@@ -83,6 +83,8 @@ def main() -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FitBoundWarning)
         active.tune(shoe, "J_f")                       # compile / warm up
+        naive_features(active, shoe, [[6e3, 650.0]])
+        ivp_features(active, shoe, [[6e3, 650.0]])
         lib = {}
         for c in tu.COSTS:
             t0 = time.perf_counter()
