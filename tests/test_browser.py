@@ -376,3 +376,52 @@ def test_simulating_explorer_at_390_px_and_by_keyboard(browser, sim_url):
     assert page.evaluate("() => document.activeElement.classList.contains('rie-slider')")
     assert p.errors == []
     p.close()
+
+
+@pytest.fixture(scope="module")
+def grid_url(tmp_path_factory):
+    """A precomputed-grid explorer with a named option and value-spaced numbers."""
+    from runimpact.book import widgets
+
+    t = _np.linspace(0.0, 0.25, 501)
+
+    def compute(shoe, k):
+        f = {"hard": 2.0, "soft": 1.0}[shoe] * k * _np.sin(_np.pi * t / 0.25)
+        return {"x": 1e3 * t, "curves": {"f": f}, "metrics": {"peak": float(f.max())}}
+
+    ex = widgets.explorer(compute, {"shoe": ["hard", "soft"], "k": [0.05, 0.1, 0.15, 0.1974, 0.3]},
+                          x_label="t (ms)", y_label="F (N)", title="grid", defaults={"k": 0.1})
+    root = tmp_path_factory.mktemp("grid")
+    (root / "grid.html").write_text("<!doctype html><html><body>" + ex.to_html(inline_js=True)
+                                    + "</body></html>", encoding="utf-8")
+    handler = functools.partial(_QuietHandler, directory=str(root))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}/grid.html"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=5)
+
+
+def test_grid_explorer_dropdown_and_value_spaced_slider(browser, grid_url):
+    p = _Page(browser, grid_url)
+    page = p.page
+    page.goto(grid_url, wait_until="load")
+    page.wait_for_selector("div.rie-root[data-rie-mounted='1']", state="attached")
+    root = page.locator("div.rie-root").first
+    assert root.get_attribute("data-rie-index") == "1"            # hard, k = 0.1
+    slider = page.locator("input.rie-slider").first
+    # a drag to 0.19 shows the nearest grid value, 0.1974, and rests there on release
+    slider.evaluate("el => { el.value = '0.19'; el.dispatchEvent(new Event('input')); }")
+    assert root.get_attribute("data-rie-index") == "3"
+    assert page.locator("output.rie-value").nth(1).inner_text() == "0.1974"
+    slider.evaluate("el => el.dispatchEvent(new Event('change'))")
+    assert float(slider.input_value()) == pytest.approx(0.1974)
+    page.locator("select.rie-select").select_option("1")             # soft
+    assert root.get_attribute("data-rie-index") == str(5 + 3)
+    assert page.locator("td.rie-metric").first.inner_text() == "0.1974"
+    assert p.errors == []
+    p.close()

@@ -223,12 +223,13 @@ def test_bad_defaults_and_labels():
 
 
 # ------------------------------------------------------- representations ----
-def test_mimebundle_has_html_and_widget_view():
+def test_mimebundle_is_the_html_block_only():
+    """No ipywidgets view: a reopened notebook would show "model not found"
+    for it, while the HTML block redraws in the page with or without a kernel."""
     ex = make()
     bundle = ex._repr_mimebundle_()
-    assert set(bundle) == {"text/plain", "text/html", WIDGET_VIEW_MIME}
-    view = bundle[WIDGET_VIEW_MIME]
-    assert view["version_major"] == 2 and isinstance(view["model_id"], str)
+    assert set(bundle) == {"text/plain", "text/html"}
+    assert WIDGET_VIEW_MIME not in bundle
     assert "Impact" in bundle["text/plain"] and "12 points" in bundle["text/plain"]
 
 
@@ -348,3 +349,123 @@ def test_log_x_axis_ticks_at_decades_and_positive_x():
 
     with pytest.raises(ValueError, match="positive"):
         _w.explorer(bad, {"k": [1.0]}, x_label="f", y_label="T", title="bad", log_x=True)
+
+
+# ------------------------------------------------ grid controls in the page ----
+def test_named_options_are_a_dropdown_and_numbers_value_spaced_sliders():
+    def compute(shoe, k, n):
+        f = {"hard": 2.0, "soft": 1.0}[shoe] * k * np.sin(np.pi * T / 0.25) + n
+        return {"x": 1e3 * T, "curves": {"f": f}, "metrics": {"peak": float(f.max())}}
+
+    ex = explorer(compute, {"shoe": ["hard", "soft"], "k": [0.05, 0.1, 0.15, 0.1974, 0.3],
+                            "n": [3, 1, 2]},
+                  x_label="t", y_label="F", title="T", defaults={"k": 0.1974})
+    html = ex.to_html(inline_js=False)
+    sel = re.search(r'<select class="rie-select" id="[^"]+" data-control="0" disabled>(.*?)</select>',
+                    html)
+    assert sel and re.findall(r"<option value=\"(\d)\"[^>]*>(\w+)</option>", sel.group(1)) == [
+        ("0", "hard"), ("1", "soft")]
+    # the slider's position is the value (0.05 ... 0.3), not the index
+    k = re.search(r'<input type="range" class="rie-slider" id="[^"]+" data-control="1" '
+                  r'data-spacing="value" min="([^"]+)" max="([^"]+)" step="any" value="([^"]+)"', html)
+    assert k and [float(v) for v in k.groups()] == [0.05, 0.3, 0.1974]
+    # values that do not increase keep an index-spaced slider
+    assert re.search(r'data-control="2" min="0" max="2" step="1" value="1"', html)
+
+
+# ------------------------------------------------------- simulation explorer ----
+import runimpact as ri  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def derrick_explorer():
+    m = ri.model("derrick")
+    M = m.params["m1"] + m.params["m2"]
+    return widgets.simulation_explorer(
+        m, [widgets.Slider("m1/M (-)", 0.05, 0.30, {"m1": M, "m2": (-M, M)}),
+            widgets.Slider("k1 (kN/m)", 20.0, 300.0, {"k1": 1e3})],
+        title="Derrick", t_end=0.6,
+        metrics=["impact peak (BW)", "time of impact peak (ms)", "contact time (ms)",
+                 "impact transient kind"],
+        reference=[{"label": "measured", "x": [0.0, 100.0], "y": [1.0, 2.0]}])
+
+
+def test_slider_maps_display_values_to_si_parameters():
+    s = widgets.Slider("k (kN/m)", 1.0, 12.0, {"k1": 1e3, "k2": (2e3, 5.0)})
+    assert s.si(6.0, {"k1": 0.0, "k2": 0.0}) == {"k1": 6000.0, "k2": 12005.0}
+    r = widgets.Slider("factor (-)", 0.5, 2.0, "a", relative=True)
+    assert r.si(2.0, {"a": 3.5}) == {"a": 7.0}
+    for bad in ((1.0, 1.0, "k"), (2.0, 1.0, "k"), (0.0, 1.0, {"k": 0.0}), (0.0, 1.0, {})):
+        with pytest.raises((ValueError, TypeError)):
+            widgets.Slider("x", *bad)
+    with pytest.raises(ValueError, match="outside"):
+        widgets.Slider("x", 0.0, 1.0, "k", default=2.0)
+
+
+def test_simulation_explorer_defaults_config_and_first_paint(derrick_explorer):
+    ex = derrick_explorer
+    assert ex.defaults == [pytest.approx(15 / 76), pytest.approx(78.4)]
+    p = ex.params_for(values=[0.25, 100.0])
+    assert p["m1"] == pytest.approx(19.0) and p["m2"] == pytest.approx(57.0) and p["k1"] == 1e5
+    run = ex.run()
+    res = ri.simulate(ri.model("derrick"), 0.6)
+    from runimpact import metrics as mt
+    ip = mt.impact_peak(res.t, res.grf, rule="simulated")
+    assert run["metrics"]["impact peak (BW)"] == pytest.approx(ip.value / res.body_weight(), rel=1e-12)
+    assert run["metrics"]["contact time (ms)"] == pytest.approx(1e3 * res.takeoffs[0])
+    assert run["metrics"]["impact transient kind"] == "peak"
+    html = ex.to_html(inline_js=True)
+    cfg = json.loads(re.search(r'class="rie-data">(.*?)</script>', html).group(1).replace("<\\/", "</"))
+    assert cfg["mode"] == "sim" and cfg["dropdowns"] == [] and cfg["tEnd"] == 0.6
+    assert cfg["controls"][0]["params"] == [["m1", 76.0, 0.0], ["m2", -76.0, 76.0]]
+    assert cfg["overrides"][0]["k1"] == 78400.0
+    # the table and the value boxes are filled for the default parameters
+    assert f">{run['metrics']['impact peak (BW)']:.4g}</td>" in html
+    assert html.count('step="any"') == 2 and html.count("rie-reference") >= 1
+    # the model's equations, the integrator and the explorer script are in the block
+    assert html.count("(window.runimpactModels=window.runimpactModels||{})[") == 1 and "rhs: function (t, y, p, dy)" in html
+    assert "function dopri5(" in html and "function mountSim(" in html
+    assert set(ex._repr_mimebundle_()) == {"text/plain", "text/html"}
+
+
+def test_models_of_one_structure_share_one_script_and_dropdowns_combine():
+    m = ri.model("derrick")
+    models = {(f"k1 x{f}", f"c1 x{g}"): m.with_params(k1=f * 78.4e3, c1=g * 760.0)
+              for f in (1, 2) for g in (1, 3)}
+    ex = widgets.simulation_explorer(models, [widgets.Slider("k2 (kN/m)", 10.0, 80.0, {"k2": 1e3})],
+                                     title="D", choice_label=("stiffness", "damping"),
+                                     default_choice=("k1 x2", "c1 x1"))
+    html = ex.to_html(inline_js=False)
+    assert html.count("(window.runimpactModels=window.runimpactModels||{})[") == 1
+    cfg = json.loads(re.search(r'class="rie-data">(.*?)</script>', html).group(1))
+    assert [d["options"] for d in cfg["dropdowns"]] == [["k1 x1", "k1 x2"], ["c1 x1", "c1 x3"]]
+    assert [d["default"] for d in cfg["dropdowns"]] == [1, 0]
+    assert cfg["combos"] == [[0, 0], [0, 1], [1, 0], [1, 1]] and cfg["defaultChoice"] == 2
+    assert [o["c1"] for o in cfg["overrides"]] == [760.0, 2280.0, 760.0, 2280.0]
+    assert html.count('<select class="rie-select"') == 2
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"metrics": ["peak wobble"]}, "unknown metric"),
+    ({"curves": {"x": "no_such_output"}}, "not an output"),
+    ({"sliders": [widgets.Slider("q", 0.0, 1.0, "no_such")]}, "not a parameter"),
+    ({"sliders": [widgets.Slider("k1", 100.0, 200.0, {"k1": 1.0})]}, "outside"),
+    ({"reference": [{"label": "r", "x": [0.0, 1.0], "y": [1.0]}]}, "same length"),
+    ({"y_unit": "lbf"}, "y_unit"),
+    ({"rule": "eyeball"}, "rule"),
+    ({"dt": -1.0}, "dt"),
+])
+def test_simulation_explorer_bad_input_names_the_problem(kwargs, match):
+    args = {"models": ri.model("derrick"), "sliders": [], "title": "D"}
+    args.update(kwargs)
+    with pytest.raises((ValueError, TypeError), match=match):
+        widgets.simulation_explorer(**args)
+
+
+def test_simulation_explorer_refuses_mismatched_dropdown_keys():
+    m = ri.model("derrick")
+    with pytest.raises(ValueError, match="one option per dropdown"):
+        widgets.simulation_explorer({("a", "b"): m, ("c",): m}, [], title="D",
+                                    choice_label=("x", "y"))
+    with pytest.raises(ValueError, match="default_choice"):
+        widgets.simulation_explorer({"a": m}, [], title="D", default_choice="b")

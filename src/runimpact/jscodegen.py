@@ -178,7 +178,6 @@ def javascript_model(model) -> JSModel:
         touchdown velocities (a preloaded model), or that has no
         ``system()`` (a planar multibody model): it cannot run in the browser.
     """
-    from .constants import G
     from .models import PreloadedMSDModel
     from .simulate import _resolve_model
 
@@ -189,6 +188,42 @@ def javascript_model(model) -> JSModel:
     if not hasattr(model, "system") or not hasattr(model, "touchdown_velocity"):
         raise ValueError(f"model {getattr(model, 'name', model)!r} is not a mass-spring-damper or "
                          f"spring-mass model: it cannot run in the browser")
+    key = _structure_key(model)
+    if key not in _CACHE:
+        _CACHE[key] = _structure_source(model)
+    src, param_names, output_names, n_state = _CACHE[key]
+    values = model.params                   # None where the source gives no value
+    defaults = [math.nan if values.get(p) is None else float(values[p]) for p in param_names]
+    line = f"  defaults: [{', '.join(repr(v) if math.isfinite(v) else 'NaN' for v in defaults)}],"
+    body = src.replace(_DEFAULTS_MARK, line)
+    return JSModel(source=body, n_state=n_state, param_names=list(param_names),
+                   output_names=list(output_names), defaults=defaults)
+
+
+_DEFAULTS_MARK = "  /*defaults*/"
+_CACHE: dict = {}
+_DESCRIPTIVE = ("name", "title", "notes", "citation", "source", "sketch")
+
+
+def _structure_key(model):
+    """What the printed equations depend on: everything but parameter values and prose."""
+    import dataclasses
+
+    fields = {}
+    for f in dataclasses.fields(model):
+        if f.name in _DESCRIPTIVE:
+            continue
+        v = getattr(model, f.name)
+        if f.name == "parameters":
+            v = tuple(p.name for p in v)
+        fields[f.name] = v
+    return type(model).__qualname__, repr(fields)
+
+
+def _structure_source(model):
+    """The printed object literal (defaults left as a mark) and its layout."""
+    from .constants import G
+
     system = model.system()
     q, u = list(system.q), list(system.u)
     n = len(q)
@@ -197,7 +232,6 @@ def javascript_model(model) -> JSModel:
     rename = dict(zip(q + u, ys)) | dict(zip(system.params, ps))
     printer = _JSPrinter()
     param_names = [s.name for s in system.params]
-    values = model.params                   # None where the source gives no value
     index = {name: i for i, name in enumerate(param_names)}
     unknown = [v for v in model.touchdown_velocity if v not in index]
     unknown += [m for m in _mass_names(model) if m not in index]
@@ -218,7 +252,6 @@ def javascript_model(model) -> JSModel:
     grf += _lines(printer, ["var _out"], [outs[0]]) + ["    return _out;", "  },"]
     out = ["  out: function (y, p, o) {"] + unpack()
     out += _lines(printer, [f"o[{i}]" for i in range(len(outs))], outs) + ["  }"]
-    defaults = [math.nan if values.get(p) is None else float(values[p]) for p in param_names]
     head = [
         "{",
         f"  name: {json.dumps(str(model.name))},",
@@ -229,9 +262,8 @@ def javascript_model(model) -> JSModel:
         f"  masses: {json.dumps([index[m] for m in _mass_names(model)])},",
         f"  gravity: {index['g'] if 'g' in index else 'null'},",
         f"  G: {G!r},",
-        f"  defaults: [{', '.join(repr(v) if math.isfinite(v) else 'NaN' for v in defaults)}],",
+        _DEFAULTS_MARK,
     ]
-    body = "\n".join(head + rhs + grf + out + ["}"])
     # Unused variables are harmless; helpers are defined by runimpact-sim.js.
-    return JSModel(source=body, n_state=2 * n, param_names=param_names,
-                   output_names=list(system.outputs), defaults=defaults)
+    src = "\n".join(head + rhs + grf + out + ["}"])
+    return src, tuple(param_names), tuple(system.outputs), 2 * n

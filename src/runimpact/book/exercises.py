@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["CheckFailed", "NotAnswered", "check", "check_that", "tolerance_text",
-           "student_notebook", "exercises_of"]
+           "student_notebook", "exercises_of", "run_check"]
 
 
 class CheckFailed(AssertionError):
@@ -361,3 +361,29 @@ def student_notebook(nb: dict) -> dict:
         cells.append(c)
     out["cells"] = cells
     return out
+
+
+def run_check(code: str, namespace: dict) -> bool:
+    """Run an exercise's check cells in ``namespace`` (an autograder's test).
+
+    The checks' printed lines are swallowed; a failing check raises as in
+    the notebook, so the autograder shows its message.
+
+    Parameters
+    ----------
+    code : str
+        The source of the exercise's check cells.
+    namespace : dict
+        The notebook's global variables (the student's answers).
+
+    Returns
+    -------
+    bool
+        True when every check passed.
+    """
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        exec(compile(code, "<exercise check>", "exec"), namespace)   # noqa: S102 - the book's own checks
+    return True

@@ -349,7 +349,7 @@ def chapter_page(chapter: str, book_dir=None) -> dict | None:
     return {"doc": doc, "title": title, "href": href}
 
 
-_SENTENCE = re.compile(r"(?<=[.;])\s+(?=[A-Z(])")
+_SENTENCE = re.compile(r"(?<=\.)\s+(?=[A-Z(])")
 
 
 def _sentences(note: str) -> list[str]:
@@ -389,6 +389,10 @@ def split_notes(notes: Sequence[str], *, min_repeats: int = 2) -> tuple[list[str
         rest = [s for s in ss[1:] if s not in common]
         own.append((ss[0], " ".join(rest)))
     return common, own
+
+
+def _count(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
 
 
 def _fmt_value(value) -> str:
@@ -436,7 +440,7 @@ def scorecard_html(entries, *, book_dir=None, summary_chars: int = 160) -> str:
         title = esc(page["title"]) if page else esc(f"{chapter} (chapter not written yet)")
         head = (f"<a href='{esc(page['href'])}'>{title}</a>" if page else title)
         out.append(f"<h3 style='font-size:1.05em;margin-top:1.2em'>{head} "
-                   f"<span style='font-weight:normal;color:#555'>({len(group)} targets)</span></h3>")
+                   f"<span style='font-weight:normal;color:#555'>({_count(len(group), 'target')})</span></h3>")
         common, own = split_notes([e.note for e in group])
         if common:
             out.append("<details style='font-size:85%;margin-bottom:0.4em'><summary>set-up and "
@@ -566,7 +570,7 @@ def comparisons_html(comparisons: dict, *, book_dir=None) -> str:
         title = esc(page["title"]) if page else esc(doc)
         head = f"<a href='{esc(page['href'])}'>{title}</a>" if page else title
         out.append(f"<h3 style='font-size:1.05em;margin-top:1.2em'>{head} "
-                   f"<span style='font-weight:normal;color:#555'>({len(rows)} rows)</span></h3>")
+                   f"<span style='font-weight:normal;color:#555'>({_count(len(rows), 'row')})</span></h3>")
         body = []
         for r in rows:
             verdict = esc(r.verdict)

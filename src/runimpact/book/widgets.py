@@ -146,6 +146,8 @@ def _fmt_list(values: np.ndarray) -> str:
 
 def _display_number(value: float | None) -> str:
     """Human formatting used in the static table (matches the JS ``fmt``)."""
+    if isinstance(value, str):
+        return value
     if value is None or not math.isfinite(float(value)):
         return "\u2014"
     return _fmt(value)
@@ -1034,6 +1036,11 @@ SIM_METRICS = {
     "max displacement (mm)": "largest downward displacement of the first body",
     "max deceleration of m1 (g)": "largest upward acceleration of the first body / 9.81 m/s^2",
     "GRF at touchdown (BW)": "GRF at t = 0 / body weight",
+    "impact transient (BW)": "metrics.impact_transient: impact peak, else shoulder (value / BW)",
+    "time of impact transient (ms)": "metrics.impact_transient (time)",
+    "impact transient kind": "metrics.impact_transient: 'peak', 'shoulder' or 'none'",
+    "loading rate 20-80 % to the transient (BW/s)":
+        "metrics.loading_rate_20_80 to the impact transient / body weight",
 }
 
 
@@ -1102,7 +1109,8 @@ def _model_values(model) -> dict[str, float]:
     return {k: (math.nan if v is None else float(v)) for k, v in model.params.items()}
 
 
-def _sim_metric_values(t, grf, takeoffs, x1, a1, bw, rule) -> dict[str, float | None]:
+def _sim_metric_values(t, grf, takeoffs, x1, a1, bw, rule, min_force_bw=0.0
+                       ) -> dict[str, float | str | None]:
     """The :data:`SIM_METRICS` of one run (None where undefined)."""
     from .. import metrics as mt
     from ..constants import G
@@ -1126,6 +1134,13 @@ def _sim_metric_values(t, grf, takeoffs, x1, a1, bw, rule) -> dict[str, float | 
     out["active peak (BW)"] = ap.value / bw
     out["active peak (N)"] = ap.value
     out["time of active peak (ms)"] = 1e3 * ap.time
+    tr = mt.impact_transient(t, grf, rule=rule, min_force=min_force_bw * bw)
+    out["impact transient kind"] = "none" if tr is None else tr.kind
+    if tr is not None:
+        out["impact transient (BW)"] = tr.value / bw
+        out["time of impact transient (ms)"] = 1e3 * tr.time
+        out["loading rate 20-80 % to the transient (BW/s)"] = mt.loading_rate_20_80(
+            t, grf, peak=mt.Peak(tr.time, tr.value, tr.index)) / bw
     try:
         out["max loading rate (BW/s)"] = mt.loading_rate_max(t, grf) / bw
         out["loading rate 20-80 % (BW/s)"] = mt.loading_rate_20_80(t, grf) / bw
@@ -1149,7 +1164,7 @@ class SimulationExplorer:
 
     def __init__(self, models, sliders, curves, metric_names, *, title, choice_label,
                  default_choice, y_unit, x_label, y_label, t_end, t_show, rule, settings,
-                 reference, note) -> None:
+                 reference, note, transient_min_force=0.0) -> None:
         from ..jscodegen import javascript_model
 
         self.models = models
@@ -1165,6 +1180,7 @@ class SimulationExplorer:
         self.settings = settings
         self.reference = reference
         self.note = note
+        self.transient_min_force = float(transient_min_force)
         self._js = {name: javascript_model(m) for name, m in models.items()}
         self._values = {name: _model_values(m) for name, m in models.items()}
         for name, js in self._js.items():
@@ -1188,6 +1204,14 @@ class SimulationExplorer:
                                      f"[{s.lo:g}, {s.hi:g}]; give a default")
                 s.default = d
             self.defaults.append(s.default)
+
+    def _model_key(self, name) -> str:
+        """Key of the printed equations of model ``name``; models of the same
+        structure (differing in parameter values only) share one script, and
+        each option's values travel in ``overrides``."""
+        src = "\n".join(line for line in self._js[name].source.split("\n")
+                        if not line.startswith("  defaults: "))
+        return hashlib.sha1(src.encode("utf-8")).hexdigest()[:12]
 
     # -- dropdowns: one per component of the models' keys ----------------------
     def _parts(self, key) -> tuple[str, ...]:
@@ -1249,16 +1273,14 @@ class SimulationExplorer:
             y = res.grf if out == "grf" else res.forces[out]
             curves[label] = np.asarray(y) / scale
         mets = _sim_metric_values(res.t, res.grf, res.takeoffs, res.x[:, 0], res.a[:, 0], bw,
-                                  self.rule)
+                                  self.rule, self.transient_min_force)
         return {"t": res.t, "result": res, "curves": curves, "body_weight": bw,
                 "metrics": {n: mets[n] for n in self.metric_names}}
 
     # -- HTML -------------------------------------------------------------------
     def _config(self) -> dict:
         choices = list(self.models)
-        model_keys = []
-        for name in choices:
-            model_keys.append(hashlib.sha1(self._js[name].source.encode()).hexdigest()[:12])
+        model_keys = [self._model_key(name) for name in choices]
         controls = []
         for s, d in zip(self.sliders, self.defaults):
             controls.append({"label": s.label, "min": s.lo, "max": s.hi, "value": d, "relative": s.relative,
@@ -1268,12 +1290,13 @@ class SimulationExplorer:
             "yLabel": self.y_label, "dropdowns": self._dropdowns(),
             "combos": [self._combo(c) for c in choices],
             "defaultChoice": choices.index(self.default_choice), "models": model_keys,
-            "overrides": [{k: v for k, v in self._values[c].items() if math.isfinite(v)}
-                          for c in choices],
+            "overrides": [{k: (v if math.isfinite(v) else None)
+                           for k, v in self._values[c].items()} for c in choices],
             "controls": controls,
             "curves": [{"label": k, "output": v} for k, v in self.curves.items()],
             "yUnit": self.y_unit, "metrics": self.metric_names, "rule": self.rule,
             "tEnd": self.t_end, "tShow": self.t_show,
+            "transientMinForce": self.transient_min_force,
             "settings": {"dt": self.settings["dt"], "rtol": self.settings["rtol"],
                          "atol": self.settings["atol"], "hMax": self.settings["h_max"]},
             "reference": [{"label": r["label"], "x": [float(_fmt(v)) for v in r["x"]],
@@ -1361,7 +1384,7 @@ class SimulationExplorer:
                     html.append(f"<script>{_script_safe(src)}</script>")
         seen = set()
         for name in self.models:
-            key = hashlib.sha1(self._js[name].source.encode()).hexdigest()[:12]
+            key = self._model_key(name)
             if key in seen:
                 continue
             seen.add(key)
@@ -1406,6 +1429,7 @@ def simulation_explorer(
     rule: str = "simulated",
     reference: Sequence[Mapping[str, Any]] = (),
     note: str = "",
+    transient_min_force: float = 0.0,
     dt: float = 1e-4,
     rtol: float = 1e-8,
     atol: float = 1e-10,
@@ -1453,6 +1477,9 @@ def simulation_explorer(
         "y" (display unit)}`` -- the published or measured curve.
     note : str
         One line under the explorer (e.g. what the reference curve is).
+    transient_min_force : float
+        ``min_force`` of :func:`runimpact.metrics.impact_transient`, in body
+        weights [BW] (the impact-transient metrics).
     dt, rtol, atol, h_max : float
         Integrator settings [s, -, m or m/s, s], as :func:`runimpact.simulate`.
 
@@ -1520,4 +1547,5 @@ def simulation_explorer(
                               else str(choice_label), default_choice=default_choice,
                               y_unit=y_unit, x_label=x_label, y_label=y_label, t_end=float(t_end),
                               t_show=None if t_show is None else float(t_show), rule=rule,
-                              settings=settings, reference=refs, note=str(note))
+                              settings=settings, reference=refs, note=str(note),
+                              transient_min_force=float(transient_min_force))

@@ -2780,25 +2780,40 @@ def _yn(x) -> str:
     return "yes" if x else "no"
 
 
-@reproduces(ORDERING_ID, INTERNAL_LOADING_ID, chapter="pin-linked")
-def claims() -> Mapping[str, Outcome]:
-    """Decide Allen et al.'s two claims on the real runner AND on the designed experiment.
+def combine_claims(runner: Mapping[str, Outcome], designed: Mapping[str, Outcome]) -> dict:
+    """One verdict per claim from its test on the runner and on the designed experiment.
 
-    The runner is the one of the stored runner fits (the chapter's,
-    :data:`RUNNER`), passed explicitly; the designed experiment is
-    :func:`designed_experiment`'s.  How the two combine: a claim counts as
-    reproduced only if its stated test holds on both (each is a separate
-    test of the same claim; one that holds on one and fails on the other
-    is not reproduced, and the note says which held).
+    A claim counts as reproduced only if it holds on both (each is a
+    separate test of the same claim); the note gives both tests and says
+    which held.
+
+    Parameters
+    ----------
+    runner, designed : mapping
+        Target id -> :class:`~runimpact.book.scorecard.Outcome` (bool value, the test's note).
 
     Returns
     -------
     dict
-        Both target ids -> :class:`~runimpact.book.scorecard.Outcome` (bool).
+        Target id -> Outcome (bool).
     """
-    des = designed_experiment()
-    stored, runner = _load_stored_runner()
-    rc = runner_claims(runner, stored)
+    out = {}
+    for tid in (ORDERING_ID, INTERNAL_LOADING_ID):
+        run_ok, des_ok = bool(runner[tid].value), bool(designed[tid].value)
+        both = run_ok and des_ok
+        if run_ok == des_ok:
+            verdict = "holds on both: reproduced." if both else "fails on both: not reproduced."
+        else:
+            verdict = (f"holds on the {'runner' if run_ok else 'designed experiment'} but not on the "
+                       f"{'designed experiment' if run_ok else 'runner'}: not reproduced (the claim counts "
+                       f"as reproduced only where every stated test holds).")
+        out[tid] = Outcome(both, f"Two tests of the claim, combined: it counts as reproduced only if it holds on "
+                                 f"both. {runner[tid].note} || {designed[tid].note} || Verdict: {verdict}")
+    return out
+
+
+def runner_outcomes(rc: Mapping) -> dict:
+    """The runner's decisions (:func:`runner_claims`) as outcomes with their stated tests (notes)."""
     who = rc["stored"]["runner"]
     o, il = rc["ordering"], rc["internal_loading"]
     run_head = (f"REAL RUNNER ({who['subject']}, {who['speed']:g} m/s treadmill running, RBDS data; a running "
@@ -2823,19 +2838,26 @@ def claims() -> Mapping[str, Outcome]:
               f"{il['grf_difference']:.1f} % by the same measure): {_yn(il['loads_differ'])}. No internal load "
               f"is measured, so (c) asks whether matching the GRF fixes the internal loads. Holds on the "
               f"runner: {_yn(il['value'])}.")
-    out = {}
-    for tid, run_ok, run_note in ((ORDERING_ID, o["value"], run_o), (INTERNAL_LOADING_ID, il["value"], run_il)):
-        des_ok = bool(des[tid].value)
-        both = bool(run_ok and des_ok)
-        if run_ok == des_ok:
-            verdict = f"holds on both: reproduced." if both else "fails on both: not reproduced."
-        else:
-            verdict = (f"holds on the {'runner' if run_ok else 'designed experiment'} but not on the "
-                       f"{'designed experiment' if run_ok else 'runner'}: not reproduced (the claim counts "
-                       f"as reproduced only where every stated test holds).")
-        out[tid] = Outcome(both, f"Two tests of the claim, combined: it counts as reproduced only if it holds on "
-                                 f"both. {run_note} || {des[tid].note} || Verdict: {verdict}")
-    return out
+    return {ORDERING_ID: Outcome(o["value"], run_o), INTERNAL_LOADING_ID: Outcome(il["value"], run_il)}
+
+
+@reproduces(ORDERING_ID, INTERNAL_LOADING_ID, chapter="pin-linked")
+def claims() -> Mapping[str, Outcome]:
+    """Decide Allen et al.'s two claims on the real runner AND on the designed experiment.
+
+    The runner is the one of the stored runner fits (the chapter's,
+    :data:`RUNNER`), passed explicitly (:func:`runner_claims`); the designed
+    experiment is :func:`designed_experiment`'s; :func:`combine_claims`
+    gives the verdict (reproduced only if the claim holds on both).
+
+    Returns
+    -------
+    dict
+        Both target ids -> :class:`~runimpact.book.scorecard.Outcome` (bool).
+    """
+    des = designed_experiment()
+    stored, runner = _load_stored_runner()
+    return combine_claims(runner_outcomes(runner_claims(runner, stored)), des)
 
 
 __all__ += ["COMPRESSION_ID", "RUNNER_FILE", "RUNNER", "RUNNER_SPLIT", "RUNNER_SETTINGS",
@@ -2847,4 +2869,4 @@ __all__ += ["COMPRESSION_ID", "RUNNER_FILE", "RUNNER", "RUNNER_SPLIT", "RUNNER_S
             "RUNNER_SETS", "impulse_velocity", "velocity_correction", "JOINTS", "row_simulation",
             "joint_load_difference", "runner_joint_loads", "verified_runner_fits", "RUNNER_CLAIM_MODEL",
             "runner_ordering_decision", "runner_internal_loading_decision", "designed_joint_loads",
-            "runner_claims", "claims"]
+            "runner_claims", "runner_outcomes", "combine_claims", "claims"]

@@ -273,7 +273,7 @@
     }
   }
 
-  function simMetrics(sim, run, names, rule, bw, G0) {
+  function simMetrics(sim, run, names, rule, bw, G0, minForceBW) {
     var out = {};
     var t = run.t, f = run.grf, n = t.length;
     var fmax = -Infinity;
@@ -299,6 +299,16 @@
       out["active peak (BW)"] = ap.value / bw;
       out["active peak (N)"] = ap.value;
       out["time of active peak (ms)"] = 1e3 * ap.time;
+      var tr = sim.impactTransient(t, f, {rule: rule, minForce: minForceBW * bw});
+      if (tr !== null) {
+        out["impact transient (BW)"] = tr.value / bw;
+        out["time of impact transient (ms)"] = 1e3 * tr.time;
+        out["impact transient kind"] = tr.kind;
+        out["loading rate 20-80 % to the transient (BW/s)"] =
+          sim.loadingRate2080(t, f, tr) / bw;
+      } else {
+        out["impact transient kind"] = "none";
+      }
       out["max loading rate (BW/s)"] = sim.loadingRateMax(t, f) / bw;
       out["loading rate 20-80 % (BW/s)"] = sim.loadingRate2080(t, f) / bw;
     }
@@ -367,7 +377,8 @@
       var s = data.settings;
       var run = sim.simulate(model, p, {tEnd: data.tEnd, dt: s.dt, rtol: s.rtol, atol: s.atol,
                                         hMax: s.hMax});
-      var values = run.ok ? simMetrics(sim, run, data.metrics, data.rule, run.bodyWeight, model.G) : null;
+      var values = run.ok ? simMetrics(sim, run, data.metrics, data.rule, run.bodyWeight, model.G,
+                                           data.transientMinForce) : null;
       return {run: run, p: p, values: values, choice: ci};
     }
 

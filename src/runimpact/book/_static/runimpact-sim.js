@@ -17,10 +17,12 @@
  *       runimpact.simulate's defaults (dt 1e-4 s, rtol 1e-8, atol 1e-10,
  *       h_max 1e-3 s, stop at take-off), its failure statuses and its
  *       output-resolution check (status -5);
- *   findPeaks, impactPeak, activePeak, loadingRateMax, loadingRate2080
+ *   findPeaks, impactPeak, impactTransient, activePeak, loadingRateMax,
+ *   loadingRate2080
  *       ports of scipy.signal.find_peaks (local maxima with plateaus, and
  *       topographic prominence) and of runimpact.metrics.impact_peak,
- *       active_peak, loading_rate_max and loading_rate_20_80 (same rules,
+ *       impact_transient, active_peak, loading_rate_max and
+ *       loading_rate_20_80 (same rules,
  *       same defaults: prominence 2 % of the maximum, impact within 0.1 s).
  *
  * tests/test_jscodegen.py runs this file under Node.js against the Python
@@ -271,7 +273,7 @@
         if (Object.prototype.hasOwnProperty.call(overrides, k)) {
           var i = model.params.indexOf(k);
           if (i < 0) { throw new Error("unknown parameter " + k + " of model " + model.name); }
-          p[i] = overrides[k];
+          p[i] = overrides[k] === null ? NaN : overrides[k];      // null: no value
         }
       }
     }
@@ -482,6 +484,62 @@
     return (hi - lo) / (crossingUp(t, f, hi, ip) - crossingUp(t, f, lo, ip));
   }
 
+  /* Port of runimpact.metrics._shoulder: the first local minimum of dF/dt
+   * after its maximum, before the active peak and within maxTime, where dF/dt
+   * has fallen to maxSlopeFraction of that maximum. */
+  function shoulder(t, f, maxTime, maxSlopeFraction) {
+    var iAct = argmax(f), g = gradient(f, t), n = t.length;
+    var last = iAct;
+    if (maxTime !== null) {
+      var lim = t[0] + maxTime, right = 0;
+      while (right < n && t[right] <= lim) { right++; }   // searchsorted(..., "right")
+      last = Math.min(iAct, right);
+    }
+    if (last < 3) { return null; }
+    var iLr = 0;
+    for (var k = 1; k < last; k++) { if (g[k] > g[iLr]) { iLr = k; } }
+    if (g[iLr] <= 0) { return null; }
+    for (var i = Math.max(iLr, 1); i < last - 1; i++) {
+      if (g[i] <= g[i - 1] && g[i] < g[i + 1] && g[i] <= maxSlopeFraction * g[iLr]) {
+        return {time: t[i], value: f[i], index: i, kind: "shoulder"};
+      }
+    }
+    return null;
+  }
+
+  /* Port of runimpact.metrics.impact_transient: {time, value, index, kind} or null. */
+  function impactTransient(t, f, opts) {
+    opts = opts || {};
+    var rule = opts.rule || "measured";
+    var minForce = opts.minForce || 0.0;
+    var minProm = opts.minProminence === undefined ? IMPACT_MIN_PROMINENCE : opts.minProminence;
+    var maxTime = opts.maxTime === undefined ? IMPACT_MAX_TIME : opts.maxTime;
+    var frac = opts.maxSlopeFraction === undefined ? 0.25 : opts.maxSlopeFraction;
+    var n = t.length;
+    if (minForce > 0.0) {
+      var i0 = -1;
+      for (var k = 0; k < n; k++) { if (f[k] >= minForce) { i0 = k; break; } }
+      if (i0 < 0 || i0 >= n - 3) { return null; }
+      if (i0 > 0) {
+        var rest = maxTime === null ? null : maxTime - (t[i0] - t[0]);
+        if (rest !== null && rest <= 0.0) { return null; }
+        var tr = impactTransient(t.slice(i0), f.slice(i0), {rule: rule, minForce: 0.0,
+          minProminence: minProm, maxTime: rest, maxSlopeFraction: frac});
+        return tr === null ? null :
+          {time: tr.time, value: tr.value, index: tr.index + i0, kind: tr.kind};
+      }
+    }
+    var p = impactPeak(t, f, {minProminence: minProm, maxTime: maxTime});
+    if (p !== null) { p.kind = "peak"; return p; }
+    var sh = shoulder(t, f, maxTime, frac);
+    if (sh !== null) { return sh; }
+    if (rule === "simulated") {
+      p = impactPeak(t, f, {rule: "simulated", minProminence: minProm, maxTime: maxTime});
+      if (p !== null) { p.kind = "peak"; return p; }
+    }
+    return null;
+  }
+
   /* Compile a model printed by runimpact.jscodegen (its source text). */
   function compileModel(source) {
     /* jshint evil: true */
@@ -497,6 +555,7 @@
     bodyWeight: bodyWeight,
     findPeaks: findPeaks,
     impactPeak: impactPeak,
+    impactTransient: impactTransient,
     activePeak: activePeak,
     gradient: gradient,
     loadingRateMax: loadingRateMax,
