@@ -4,10 +4,16 @@ Runs after the normal build (``scripts/test`` stage "built book"): builds the
 book again with ``RUNIMPACT_NO_SOLUTIONS=1`` into a temporary directory,
 reusing the jupyter-cache (no notebook executes again), and checks that every
 solution block of the normal build is gone while the exercises remain.
+
+It also checks the normal build: on a page whose exercises are in
+sphinx-exercise's form, every solution cell (code and output) lies inside a
+collapsed solution; and the book publishes each chapter's student notebook
+(no solution) and the package's wheel under ``downloads/``.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -49,6 +55,54 @@ def teacher_html(tmp_path_factory):
 def test_normal_build_has_solutions():
     pages = _pages_with_solutions()
     assert "one-body-models.html" in pages and "eom.html" in pages, pages
+
+
+def _blocks(html: str, start: re.Pattern) -> list[tuple[int, int]]:
+    """Spans of the <div> elements whose opening tag matches ``start``."""
+    spans = []
+    for m in start.finditer(html):
+        depth = 0
+        for t in re.finditer(r"<div\b|</div>", html[m.start():]):
+            depth += 1 if t.group(0) == "<div" else -1
+            if depth == 0:
+                spans.append((m.start(), m.start() + t.end()))
+                break
+    return spans
+
+
+def test_solution_cells_inside_collapsed_solutions():
+    if not (HTML / "book").is_dir():
+        pytest.skip("build the book first (scripts/build-book)")
+    new_form = 0
+    for page in sorted((HTML / "book").glob("*.html")):
+        html = page.read_text(encoding="utf-8")
+        solutions = _blocks(html, re.compile(r'<div class="solution[^"]*\bdropdown\b'))
+        if not solutions:
+            continue
+        new_form += 1
+        for m in re.finditer(r'<div class="cell tag_solution', html):
+            assert any(a <= m.start() < b for a, b in solutions), (
+                f"{page.name}: a solution cell (code and output) outside the collapsed solution")
+    if not new_form:
+        pytest.skip("no chapter in sphinx-exercise's form yet")
+
+
+def test_downloads_hold_no_solutions():
+    if not (HTML / "book").is_dir():
+        pytest.skip("build the book first (scripts/build-book)")
+    chapters = sorted((ROOT / "book").glob("*.ipynb"))
+    for nb_path in chapters:
+        student = HTML / "downloads" / nb_path.name
+        assert student.is_file(), f"no student notebook {student}"
+        nb = json.loads(student.read_text(encoding="utf-8"))
+        tags = [t for c in nb["cells"] for t in c.get("metadata", {}).get("tags", [])]
+        text = json.dumps(nb)
+        assert "solution" not in tags and "{solution-start}" not in text, student
+        assert "{admonition} Solution" not in text, student
+        page = HTML / "book" / (nb_path.stem + ".html")
+        if page.is_file():
+            assert "Download and run this chapter" in page.read_text(encoding="utf-8"), page
+    assert list((HTML / "downloads").glob("runimpact-*-py3-none-any.whl")), "no wheel in downloads/"
 
 
 def test_teacher_build_has_no_solutions_but_keeps_exercises(teacher_html):

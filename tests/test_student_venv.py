@@ -1,0 +1,130 @@
+"""A student's run: a chapter downloaded from the built book, in a fresh venv outside the repository.
+
+From the built book (``_build/html``, or ``$RUNIMPACT_BUILT_HTML``) the test
+takes what the chapter's "Download and run this chapter" note links to, the
+student notebook and the package's wheel, and
+
+1. creates a new virtual environment in a temporary directory (no system
+   site-packages, no access to the repository or ``../shared``),
+2. ``pip install``\\ s the wheel there (with ``nbclient`` and ``ipykernel``
+   to execute the notebook; versions pinned by ``requirements.lock``),
+3. gives it nothing but a data directory (``RUNIMPACT_DATA``) holding the
+   RBDS files the book reads, copied from the shared data, and a cache
+   directory of its own,
+4. executes the notebook there, in a working directory outside the
+   repository, and checks that every cell up to the exercises runs without
+   an error (the scorecard rows, the packaged targets, the explorers and the
+   measured runner included), and that the exercises' checks then ask for
+   the student's answers instead of printing them.
+
+The chapter is ``one-body-models``: small, and it reads a measured runner.
+It runs in the "built book" stage of ``scripts/test`` (marker ``book``):
+about 3-4 minutes on the 2-core machine, most of it pip and numba's first
+compilation in the new environment.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = Path(os.environ.get("RUNIMPACT_BUILT_HTML") or ROOT / "_build" / "html")
+CHAPTER = "one-body-models"
+
+pytestmark = [pytest.mark.book, pytest.mark.slow]
+
+
+def _wheel() -> Path | None:
+    found = sorted((HTML / "downloads").glob("runimpact-*.whl"))
+    return found[-1] if found else None
+
+
+def _data_source() -> Path | None:
+    sys.path.insert(0, str(ROOT / "src"))
+    from runimpact import data
+
+    try:
+        d = data.data_dir()
+    except data.DataNotFoundError:
+        return None
+    need = [*data.BOOK_FILES, "subjects.csv"]
+    return d if all((d / n).is_file() for n in need) else None
+
+
+def test_downloaded_chapter_runs_in_a_fresh_venv(tmp_path):
+    notebook = HTML / "downloads" / f"{CHAPTER}.ipynb"
+    wheel = _wheel()
+    if not notebook.is_file() or wheel is None:
+        pytest.skip("build the book first (scripts/build-book): no downloads/ in the built book")
+    source = _data_source()
+    if source is None:
+        pytest.skip("the RBDS files the book reads are not available to copy")
+    from runimpact import data
+
+    work = tmp_path / "student"
+    work.mkdir()
+    shutil.copy(notebook, work)
+    shutil.copy(wheel, work)
+    data_dir = tmp_path / "rbds"
+    data_dir.mkdir()
+    for name in (*data.BOOK_FILES, "subjects.csv"):
+        shutil.copy(source / name, data_dir / name)
+
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=300)
+    py = venv / "bin" / "python"
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("RUNIMPACT_", "PYTHON", "VIRTUAL_ENV", "JUPYTER"))}
+    env.update(PATH=f"{venv / 'bin'}:{os.environ.get('PATH', '/usr/bin:/bin')}",
+               PYTHONNOUSERSITE="1", PIP_DISABLE_PIP_VERSION_CHECK="1",
+               RUNIMPACT_DATA=str(data_dir), RUNIMPACT_CACHE_DIR=str(tmp_path / "cache"),
+               RUNIMPACT_DATA_CACHE=str(tmp_path / "download-cache"),
+               MPLBACKEND="Agg", JUPYTER_PLATFORM_DIRS="1",
+               HOME=str(tmp_path / "home"))
+    (tmp_path / "home").mkdir()
+    pip = subprocess.run(
+        [str(py), "-m", "pip", "install", "-q", "-c", str(ROOT / "requirements.lock"),
+         str(work / wheel.name), "nbclient", "ipykernel"],
+        cwd=work, env=env, capture_output=True, text=True, timeout=1200)
+    assert pip.returncode == 0, pip.stderr[-3000:]
+
+    runner = r'''
+import json, sys
+import nbformat
+from nbclient import NotebookClient
+nb = nbformat.read(sys.argv[1], as_version=4)
+NotebookClient(nb, timeout=900, kernel_name="python3", allow_errors=True,
+               resources={"metadata": {"path": "."}}).execute()
+report = []
+for i, c in enumerate(nb.cells):
+    if c.cell_type != "code":
+        report.append({"i": i, "md": "".join(c.source)[:200]})
+        continue
+    errs = [{"ename": o.get("ename"), "evalue": str(o.get("evalue"))[:300]}
+            for o in c.get("outputs", []) if o.get("output_type") == "error"]
+    report.append({"i": i, "errors": errs})
+json.dump(report, open(sys.argv[2], "w"))
+'''
+    (work / "run.py").write_text(runner, encoding="utf-8")
+    out = work / "report.json"
+    proc = subprocess.run([str(py), "run.py", notebook.name, str(out)], cwd=work, env=env,
+                          capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    report = json.loads(out.read_text(encoding="utf-8"))
+    first_ex = next((r["i"] for r in report if "md" in r and
+                     ("{exercise}" in r["md"] or "## Exercises" in r["md"])), len(report))
+    before = [(r["i"], e) for r in report if r["i"] < first_ex for e in r.get("errors", [])]
+    assert not before, f"cells before the exercises failed outside the repository: {before}"
+    assert any("errors" in r for r in report if r["i"] < first_ex)
+    # The exercises wait for the student: their checks fail, and none prints an answer.
+    after = [e for r in report if r["i"] > first_ex for e in r.get("errors", [])]
+    assert after, "the student notebook's checks passed without answers"
+    # Nothing was read from the repository or the shared folder.
+    assert str(ROOT) not in proc.stdout + proc.stderr
