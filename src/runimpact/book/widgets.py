@@ -423,6 +423,7 @@ class Explorer:
         self.n_points = int(np.prod([len(v) for v in controls.values()]))
         self._json: str | None = None
         self._widget = None
+        self.note: str | None = None
         self._live_cache: dict[tuple, dict[str, Any]] = {}
 
     # -- grid access -------------------------------------------------------
@@ -587,6 +588,11 @@ class Explorer:
                     f"{escape(_display_number(metrics[mi]))}</td></tr>"
                 )
             html.append("</tbody></table>")
+        grid_note = (f"Precomputed for {self.n_points} parameter sets: the controls choose "
+                     "among them.")
+        if getattr(self, "note", None):
+            grid_note += " " + self.note
+        html.append(f'<p class="rie-note">{escape(grid_note)}</p>')
         html.append(
             '<p class="rie-nojs">Static view for the default parameters; '
             "the sliders need JavaScript.</p>"
@@ -821,6 +827,7 @@ def explorer(
     max_grid: int = DEFAULT_MAX_GRID,
     max_points: int = DEFAULT_MAX_POINTS,
     log_x: bool = False,
+    note: str | None = None,
 ) -> Explorer:
     """Precompute a model on a parameter grid and return an explorer.
 
@@ -858,6 +865,10 @@ def explorer(
     log_x : bool
         Logarithmic x axis (e.g. frequency): ``x`` must be positive; ticks at
         the decades.  ``xlim`` is given in data units.
+    note : str, optional
+        Why this explorer is a precomputed grid rather than a simulation in
+        the page (e.g. "each point is a fit"), shown under it after the
+        sentence that says it is a grid.
 
     Returns
     -------
@@ -994,6 +1005,7 @@ def explorer(
     }
     ex = Explorer(compute, ctrl, default_idx, data, {n: str(labels.get(n, n)) for n in names},
                   list(metric_names or []))
+    ex.note = None if note is None else str(note)
     size = len(ex.to_json())
     if size > 5_000_000:
         warnings.warn(
@@ -1036,6 +1048,8 @@ SIM_METRICS = {
     "max displacement (mm)": "largest downward displacement of the first body",
     "max deceleration of m1 (g)": "largest upward acceleration of the first body / 9.81 m/s^2",
     "GRF at touchdown (BW)": "GRF at t = 0 / body weight",
+    "kinetic energy returned (%)": "kinetic energy of the bodies at the end (take-off) / at touchdown",
+    "kinetic energy lost (J)": "kinetic energy at touchdown minus at the end (take-off)",
     "impact transient (BW)": "metrics.impact_transient: impact peak, else shoulder (value / BW)",
     "time of impact transient (ms)": "metrics.impact_transient (time)",
     "impact transient kind": "metrics.impact_transient: 'peak', 'shoulder' or 'none'",
@@ -1105,17 +1119,26 @@ class Slider:
         return f"Slider({self.label!r}, {self.lo:g}, {self.hi:g}, {list(self.params)})"
 
 
+def _mass_list(model) -> list[str]:
+    """Names of the mass parameters of the bodies, in the order of the coordinates."""
+    return [b.mass for b in model.bodies] if hasattr(model, "bodies") else ["m", "m"]
+
+
 def _model_values(model) -> dict[str, float]:
     return {k: (math.nan if v is None else float(v)) for k, v in model.params.items()}
 
 
-def _sim_metric_values(t, grf, takeoffs, x1, a1, bw, rule, min_force_bw=0.0
+def _sim_metric_values(t, grf, takeoffs, x1, a1, bw, rule, min_force_bw=0.0, ke=None
                        ) -> dict[str, float | str | None]:
-    """The :data:`SIM_METRICS` of one run (None where undefined)."""
+    """The :data:`SIM_METRICS` of one run (None where undefined); ``ke`` is the
+    kinetic energy [J] at the first and the last output row."""
     from .. import metrics as mt
     from ..constants import G
 
-    out: dict[str, float | None] = dict.fromkeys(SIM_METRICS)
+    out: dict[str, float | str | None] = dict.fromkeys(SIM_METRICS)
+    if ke is not None and ke[0] > 0:
+        out["kinetic energy returned (%)"] = 100.0 * ke[1] / ke[0]
+        out["kinetic energy lost (J)"] = ke[0] - ke[1]
     out["max deceleration of m1 (g)"] = float(np.max(-np.asarray(a1))) / G
     out["GRF at touchdown (BW)"] = float(grf[0]) / bw
     out["peak force (N)"] = float(np.max(grf))
@@ -1164,7 +1187,7 @@ class SimulationExplorer:
 
     def __init__(self, models, sliders, curves, metric_names, *, title, choice_label,
                  default_choice, y_unit, x_label, y_label, t_end, t_show, rule, settings,
-                 reference, note, transient_min_force=0.0) -> None:
+                 reference, note, transient_min_force=0.0, abscissa="time") -> None:
         from ..jscodegen import javascript_model
 
         self.models = models
@@ -1181,6 +1204,7 @@ class SimulationExplorer:
         self.reference = reference
         self.note = note
         self.transient_min_force = float(transient_min_force)
+        self.abscissa = abscissa
         self._js = {name: javascript_model(m) for name, m in models.items()}
         self._values = {name: _model_values(m) for name, m in models.items()}
         for name, js in self._js.items():
@@ -1272,8 +1296,10 @@ class SimulationExplorer:
         for label, out in self.curves.items():
             y = res.grf if out == "grf" else res.forces[out]
             curves[label] = np.asarray(y) / scale
+        masses = np.array([p[b] for b in _mass_list(m)])
+        ke = [0.5 * float(np.sum(masses * res.v[i] ** 2)) for i in (0, -1)]
         mets = _sim_metric_values(res.t, res.grf, res.takeoffs, res.x[:, 0], res.a[:, 0], bw,
-                                  self.rule, self.transient_min_force)
+                                  self.rule, self.transient_min_force, ke)
         return {"t": res.t, "result": res, "curves": curves, "body_weight": bw,
                 "metrics": {n: mets[n] for n in self.metric_names}}
 
@@ -1296,7 +1322,7 @@ class SimulationExplorer:
             "curves": [{"label": k, "output": v} for k, v in self.curves.items()],
             "yUnit": self.y_unit, "metrics": self.metric_names, "rule": self.rule,
             "tEnd": self.t_end, "tShow": self.t_show,
-            "transientMinForce": self.transient_min_force,
+            "transientMinForce": self.transient_min_force, "abscissa": self.abscissa,
             "settings": {"dt": self.settings["dt"], "rtol": self.settings["rtol"],
                          "atol": self.settings["atol"], "hMax": self.settings["h_max"]},
             "reference": [{"label": r["label"], "x": [float(_fmt(v)) for v in r["x"]],
@@ -1306,21 +1332,24 @@ class SimulationExplorer:
     def _plot_data(self, run: dict) -> tuple[dict, np.ndarray, list[np.ndarray]]:
         """Grid-explorer style ``data`` for :func:`_svg_plot` (first paint)."""
         t_ms = 1e3 * run["t"]
-        keep = t_ms <= (1e3 * self.t_show if self.t_show else np.inf) + 1e-9
-        x = t_ms[keep]
+        by_x = self.abscissa == "displacement"
+        keep = t_ms <= (1e3 * self.t_show if self.t_show and not by_x else np.inf) + 1e-9
+        x = 1e3 * run["result"].x[keep, 0] if by_x else t_ms[keep]
         ys = [y[keep] for y in run["curves"].values()]
         idx = decimate_indices(ys, DEFAULT_MAX_POINTS)
         x, ys = x[idx], [y[idx] for y in ys]
         xs_all = [x] + [np.asarray(r["x"]) for r in self.reference]
         ys_all = ys + [np.asarray(r["y"]) for r in self.reference]
-        x_hi = 1e3 * self.t_show if self.t_show else max(float(a.max()) for a in xs_all)
-        _, _, xt = _nice_axis(0.0, x_hi)
-        xt = [v for v in xt if v <= x_hi + 1e-9]
+        x_hi = 1e3 * self.t_show if (self.t_show and not by_x) else \
+            max(float(a.max()) for a in xs_all)
+        x_lo = min(0.0, min(float(a.min()) for a in xs_all))
+        _, _, xt = _nice_axis(x_lo, x_hi)
+        xt = [v for v in xt if x_lo - 1e-9 <= v <= x_hi + 1e-9]
         lo = min(0.0, min(float(a.min()) for a in ys_all))
         hi = max(float(a.max()) for a in ys_all)
         a, b, yt = _nice_axis(lo, hi)
         data = {"title": self.title, "xLabel": self.x_label, "yLabel": self.y_label,
-                "xRange": [0.0, x_hi], "yRange": [a, b], "xTicks": xt, "yTicks": yt,
+                "xRange": [x_lo, x_hi], "yRange": [a, b], "xTicks": xt, "yTicks": yt,
                 "xTickLabels": None, "curves": list(self.curves)}
         return data, x, ys
 
@@ -1330,8 +1359,9 @@ class SimulationExplorer:
         Parameters
         ----------
         inline_js : bool, optional
-            Embed ``runimpact-sim.js`` and ``runimpact-explorer.js``.  Default:
-            true unless ``RUNIMPACT_EXPLORER_JS`` is ``external``.
+            Embed ``runimpact-explorer.js``.  Default: true unless
+            ``RUNIMPACT_EXPLORER_JS`` is ``external`` (the page then loads it,
+            as the book does).  ``runimpact-sim.js`` is always embedded.
         """
         if inline_js is None:
             inline_js = os.environ.get("RUNIMPACT_EXPLORER_JS", "inline") != "external"
@@ -1378,10 +1408,12 @@ class SimulationExplorer:
                     "simulation in the page needs JavaScript.</p>")
         html.append(f'<script type="application/json" class="rie-data">{_script_safe(payload)}'
                     "</script></div>")
-        if inline_js:
-            for src in (_static_source(_SIM_JS_FILENAME), javascript_source()):
-                if src is not None:
-                    html.append(f"<script>{_script_safe(src)}</script>")
+        # The integrator and metrics always come inline (the page's copy of
+        # runimpact-explorer.js, if any, does not carry them); the explorer
+        # script only when asked.
+        for src in (_static_source(_SIM_JS_FILENAME), javascript_source() if inline_js else None):
+            if src is not None:
+                html.append(f"<script>{_script_safe(src)}</script>")
         seen = set()
         for name in self.models:
             key = self._model_key(name)
@@ -1430,6 +1462,7 @@ def simulation_explorer(
     reference: Sequence[Mapping[str, Any]] = (),
     note: str = "",
     transient_min_force: float = 0.0,
+    abscissa: str = "time",
     dt: float = 1e-4,
     rtol: float = 1e-8,
     atol: float = 1e-10,
@@ -1480,6 +1513,10 @@ def simulation_explorer(
     transient_min_force : float
         ``min_force`` of :func:`runimpact.metrics.impact_transient`, in body
         weights [BW] (the impact-transient metrics).
+    abscissa : {"time", "displacement"}
+        The x axis: time from touchdown [ms], or the first body's
+        displacement [mm] (a force--deformation loop); label it with
+        ``x_label``.
     dt, rtol, atol, h_max : float
         Integrator settings [s, -, m or m/s, s], as :func:`runimpact.simulate`.
 
@@ -1528,6 +1565,8 @@ def simulation_explorer(
         raise ValueError(f"y_unit must be 'BW' or 'N', got {y_unit!r}")
     if rule not in ("simulated", "measured"):
         raise ValueError(f"rule must be 'simulated' or 'measured', got {rule!r}")
+    if abscissa not in ("time", "displacement"):
+        raise ValueError(f"abscissa must be 'time' or 'displacement', got {abscissa!r}")
     refs = []
     for r in reference:
         xr, yr = np.asarray(r["x"], dtype=float), np.asarray(r["y"], dtype=float)
@@ -1548,4 +1587,4 @@ def simulation_explorer(
                               y_unit=y_unit, x_label=x_label, y_label=y_label, t_end=float(t_end),
                               t_show=None if t_show is None else float(t_show), rule=rule,
                               settings=settings, reference=refs, note=str(note),
-                              transient_min_force=float(transient_min_force))
+                              transient_min_force=float(transient_min_force), abscissa=abscissa)

@@ -288,6 +288,11 @@
     for (i = 0; i < n; i++) { if (run.a1[i] < amin) { amin = run.a1[i]; } }
     out["max deceleration of m1 (g)"] = -amin / G0;
     out["GRF at touchdown (BW)"] = f[0] / bw;
+    var ke = run.kineticEnergy;
+    if (ke[0] > 0) {
+      out["kinetic energy returned (%)"] = 100 * ke[1] / ke[0];
+      out["kinetic energy lost (J)"] = ke[0] - ke[1];
+    }
     if (fmax > 0) {
       var ip = sim.impactPeak(t, f, {rule: rule});
       var ap = sim.activePeak(t, f, ip);
@@ -391,7 +396,8 @@
       }
       var series = [], i, j;
       var tShow = data.tShow ? 1e3 * data.tShow : null;
-      var xHi = tShow || 0, yLo = 0, yHi = -Infinity;
+      if (data.abscissa === "displacement") { tShow = null; }
+      var xHi = tShow || 0, xLo = 0, yLo = 0, yHi = -Infinity;
       if (run.ok) {
         var scale = data.yUnit === "BW" ? run.bodyWeight : 1.0;
         var n = run.t.length;
@@ -403,8 +409,14 @@
           ys.push(y);
         }
         var keep = decimate(ys, n, 400), x = [];
-        for (i = 0; i < keep.length; i++) { x.push(1e3 * run.t[keep[i]]); }
-        if (!tShow) { xHi = Math.max(xHi, x[x.length - 1]); }
+        var byX = data.abscissa === "displacement";
+        for (i = 0; i < keep.length; i++) {
+          x.push(byX ? 1e3 * run.x[keep[i]][0] : 1e3 * run.t[keep[i]]);
+        }
+        for (i = 0; i < x.length; i++) {
+          if (!tShow) { xHi = Math.max(xHi, x[i]); }
+          xLo = Math.min(xLo, x[i]);
+        }
         for (j = 0; j < ys.length; j++) {
           var yk = [];
           for (i = 0; i < keep.length; i++) {
@@ -422,12 +434,16 @@
           if (r.y[i] > yHi) { yHi = r.y[i]; }
           if (r.y[i] < yLo) { yLo = r.y[i]; }
         }
-        if (!tShow) { xHi = Math.max(xHi, r.x[r.x.length - 1]); }
+        for (i = 0; i < r.x.length; i++) {
+          if (!tShow) { xHi = Math.max(xHi, r.x[i]); }
+          xLo = Math.min(xLo, r.x[i]);
+        }
       }
       if (!isFinite(yHi)) { yHi = 1; }
-      var xa = niceAxis(0, xHi || 1), ya = niceAxis(yLo, yHi);
-      var d = {xRange: [0, xHi || 1], yRange: [ya[0], ya[1]],
-               xTicks: xa[2].filter(function (v) { return v <= (xHi || 1) + 1e-9; }),
+      if (!(xHi > xLo)) { xHi = xLo + 1; }
+      var xa = niceAxis(xLo, xHi), ya = niceAxis(yLo, yHi);
+      var d = {xRange: [xLo, xHi], yRange: [ya[0], ya[1]],
+               xTicks: xa[2].filter(function (v) { return v >= xLo - 1e-9 && v <= xHi + 1e-9; }),
                yTicks: ya[2], xLabel: data.xLabel, yLabel: data.yLabel};
       drawSeries(svg, d, series, clipId);
       for (i = 0; i < cells.length; i++) {

@@ -287,6 +287,16 @@
     return g * m;
   }
 
+  /* Kinetic energy of the bodies [J] in state y (one mass per coordinate). */
+  function kinetic(model, p, y) {
+    var n = model.nState / 2, e = 0.0;
+    for (var i = 0; i < n; i++) {
+      var m = p[model.masses[Math.min(i, model.masses.length - 1)]];
+      e += 0.5 * m * y[n + i] * y[n + i];
+    }
+    return e;
+  }
+
   /* Simulate from touchdown, as runimpact.simulate (same defaults).  Returns
    * {ok, status, message, t (s), grf (N), outputs {name: array}, x (rows of
    * displacements, m), takeoffs (s), bodyWeight (N), nfev}. */
@@ -335,6 +345,8 @@
     out.grf = cols[0];
     out.x = x;
     out.a1 = a1;
+    out.y = run.y;
+    out.kineticEnergy = [kinetic(model, p, run.y[0]), kinetic(model, p, run.y[m - 1])];
     return out;
   }
 
