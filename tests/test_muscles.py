@@ -266,3 +266,12 @@ def test_moment_arms_stay_bounded_where_a_conditional_point_switches():
     # away from a switch the moment arm is the slope of the length
     l1, l2 = mu.path_length("vasti", 0.35, -0.50, 0.0), mu.path_length("vasti", 0.35, -0.49, 0.0)
     assert mu.moment_arms("vasti", 0.35, -0.495, 0.0)["knee_angle"] == pytest.approx(-(l2 - l1) / 0.01, rel=1e-4)
+
+
+def test_muscle_that_could_never_produce_force_is_refused():
+    # tendon shorter than the path, but no room left for a CC that produces force
+    longest = mu.path_length("tibialis_anterior", 0.0, 0.0, -0.9)
+    p = mu.MuscleParameters("tibialis_anterior", 3000, 0.2, longest - 0.05)
+    with pytest.raises(ValueError, match=r"muscle 'tibialis_anterior': .* could never produce force"):
+        mu.Muscle(p)
+    assert mu.Muscle(mu.opensim_parameters("tibialis_anterior")).length() > 0
