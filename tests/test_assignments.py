@@ -98,8 +98,9 @@ def test_planted_wrong_answer_loses_exactly_its_points(pack, tmp_path):
     base, summary = pack
     key = json.loads((base / "solution" / f"{CHAPTER}.ipynb").read_text(encoding="utf-8"))
     ex = exercises_of(key)[1]
-    checks = "\n".join("".join(key["cells"][i]["source"]) for i in ex["checks"])
-    name = re.findall(r"check(?:_answer)?\(\s*['\"](\w+)['\"]", checks)[0]
+    statement = "".join(key["cells"][ex["statement"]]["source"])
+    # The first variable the statement asks for.
+    name = re.search(r"\*\*Your answer:\*\*\s*`(\w+)`", statement).group(1)
     wrong = nbformat.v4.new_code_cell(f"{name} = {name} * 1.37 + 1.0   # planted wrong answer",
                                       metadata={"tags": ["solution"]})
     key["cells"].insert(ex["solution"][-1], json.loads(json.dumps(wrong)))

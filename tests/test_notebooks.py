@@ -101,6 +101,8 @@ def test_new_form_exercises(path):
     labels = [e["label"] for e in exercises]
     assert len(set(labels)) == len(labels), f"repeated exercise labels {labels}"
     in_solution = {i for e in exercises for i in e["solution"]}
+    imports_helpers = any(re.search(r"runimpact\.book(\.exercises| import exercises)", _src(c))
+                          for c in cells if c["cell_type"] == "code")
     for i, c in enumerate(cells):
         if c["cell_type"] == "code" and "solution" in _tags(c):
             assert i in in_solution, f"{path.name} cell {i}: a solution cell outside a solution block"
@@ -116,8 +118,8 @@ def test_new_form_exercises(path):
                 f"{where}: cell {i} needs no hide-cell inside the collapsed solution")
         assert e["checks"], f"{where}: no check cell after the solution"
         check_code = "\n".join(_src(cells[i]) for i in e["checks"])
-        assert re.search(r"runimpact\.book(\.exercises| import exercises)", check_code), (
-            f"{where}: the checks do not use runimpact.book.exercises")
+        assert re.search(r"\bcheck(_that|_answer)?\(", check_code) and imports_helpers, (
+            f"{where}: the checks do not use runimpact.book.exercises' check/check_that")
         assert not re.search(r"^\s*assert\b", check_code, re.M), (
             f"{where}: a bare assert in a check cell fails without saying what is wrong")
         statement = _src(cells[e["statement"]])
