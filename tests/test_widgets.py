@@ -469,3 +469,24 @@ def test_simulation_explorer_refuses_mismatched_dropdown_keys():
                                     choice_label=("x", "y"))
     with pytest.raises(ValueError, match="default_choice"):
         widgets.simulation_explorer({"a": m}, [], title="D", default_choice="b")
+
+
+def test_time_axis_follows_the_shown_curve_when_lengths_differ():
+    """A short stance is not drawn on the axis of the longest one (half empty)."""
+    def compute(tc):
+        t = np.linspace(0.0, tc, 50)
+        return {"x": 1e3 * t, "curves": {"f": np.sin(np.pi * t / tc)}}
+
+    ex = explorer(compute, {"tc": [0.1, 0.4]}, x_label="t", y_label="F", title="T",
+                  defaults={"tc": 0.1})
+    data = parsed(ex)
+    assert data["xFit"] is True and data["xRange"] == [0.0, 400.0]
+    svg = ex.svg()
+    # the default curve (0-100 ms) spans the whole plot width
+    xs = [float(v) for v in re.findall(r'd="M([\d.]+),', svg)]
+    ends = re.search(r'class="rie-curve"[^>]*d="M[^"]* L([\d.]+),[\d.]+"', svg)
+    assert xs[0] == widgets._ML and float(ends.group(1)) == widgets._W - widgets._MR
+    assert ">100</text>" in svg and ">400</text>" not in svg
+    shared = explorer(lambda k: {"x": [0.0, 1.0, 2.0], "curves": {"f": [0.0, k, 0.0]}},
+                      {"k": [1.0, 2.0]}, x_label="t", y_label="F", title="T")
+    assert parsed(shared)["xFit"] is False

@@ -283,6 +283,13 @@ border-bottom:1px solid rgba(127,127,127,.3);font-variant-numeric:tabular-nums}
 """.strip()
 
 
+def _fit_x_axis(x) -> dict:
+    """``xRange`` and ``xTicks`` of one curve's abscissae (axis ends at the data)."""
+    lo, hi = float(np.min(x)), float(np.max(x))
+    _, _, ticks = _nice_axis(lo, hi)
+    return {"xRange": [lo, hi], "xTicks": [t for t in ticks if lo - 1e-9 <= t <= hi + 1e-9]}
+
+
 def _svg_plot(d: Mapping[str, Any], x, ys, *, clip_id: str = "rie-clip",
               reference: Sequence[Mapping[str, Any]] = ()) -> str:
     """Inline SVG line plot (the geometry ``runimpact-explorer.js`` redraws).
@@ -493,6 +500,7 @@ class Explorer:
                 '"xLog":' + json.dumps(bool(d.get("xLog"))),
                 '"yTicks":' + _fmt_list(np.asarray(d["yTicks"])),
                 '"x":' + ("null" if d["x"] is None else _fmt_list(d["x"])),
+                '"xFit":' + json.dumps(bool(d.get("xFit"))),
             ]
             pts = []
             for p in d["points"]:
@@ -525,7 +533,10 @@ class Explorer:
         if index is None:
             index = self.point_index()
         x, ys, _ = self._point_arrays(index)
-        return _svg_plot(self.data, x, ys, clip_id=clip_id)
+        d = self.data
+        if d.get("xFit"):
+            d = dict(d, **_fit_x_axis(x))
+        return _svg_plot(d, x, ys, clip_id=clip_id)
 
     # -- HTML representation ---------------------------------------------------
     def to_html(self, *, inline_js: bool | None = None) -> str:
@@ -1001,6 +1012,9 @@ def explorer(
         "xLog": bool(log_x),
         "yTicks": yt,
         "x": shared_x,
+        # Curves of different lengths (stances of different durations): the
+        # time axis follows the shown curve instead of the longest one.
+        "xFit": shared_x is None and not log_x and xlim is None,
         "points": points,
     }
     ex = Explorer(compute, ctrl, default_idx, data, {n: str(labels.get(n, n)) for n in names},

@@ -80,6 +80,13 @@
     fitGeometry(svg);
     var pt = data.points[index];
     var x = pt.x || data.x;
+    if (data.xFit) {               // the time axis follows the shown curve
+      var lo = Math.min.apply(null, x), hi = Math.max.apply(null, x);
+      var ax = niceAxis(lo, hi);
+      data = Object.create(data);
+      data.xRange = [lo, hi];
+      data.xTicks = ax[2].filter(function (v) { return v >= lo - 1e-9 && v <= hi + 1e-9; });
+    }
     var x0 = data.xRange[0], x1 = data.xRange[1];
     var y0 = data.yRange[0], y1 = data.yRange[1];
     var pw = W - ML - MR, ph = H - MT - MB;
