@@ -275,3 +275,56 @@ def test_muscle_that_could_never_produce_force_is_refused():
     with pytest.raises(ValueError, match=r"muscle 'tibialis_anterior': .* could never produce force"):
         mu.Muscle(p)
     assert mu.Muscle(mu.opensim_parameters("tibialis_anterior")).length() > 0
+
+
+# ----------------------------------------------------------------- polynomial paths
+@pytest.fixture(scope="module")
+def polys():
+    return {m: mu.path_polynomial(m) for m in mu.MUSCLES}
+
+
+def test_polynomial_paths_fit_the_model_paths(polys):
+    for m, p in polys.items():
+        assert p.max_length < 0.5e-3, m            # under half a millimetre of length
+        assert p.rms_moment_arm < 1e-3 and p.max_moment_arm < 5e-3, m
+    assert polys["vasti"].joints == ("knee_angle",)
+    assert polys["gastrocnemius"].joints == ("knee_angle", "ankle_angle")
+
+
+def test_polynomial_moment_arms_are_its_derivatives(polys):
+    p = polys["hamstrings"]
+    q = {"hip": 0.4, "knee": -0.9, "ankle": 0.0}
+    h = 1e-6
+    l0, arms = p(**q)
+    lp, _ = p(hip=q["hip"] + h, knee=q["knee"], ankle=0.0)
+    lm, _ = p(hip=q["hip"] - h, knee=q["knee"], ankle=0.0)
+    assert arms["hip_flexion"] == pytest.approx(-(lp - lm) / (2 * h), rel=1e-6)
+    assert arms["ankle_angle"] == 0.0
+    # and agree with the model's path within the fit error
+    exact = mu.moment_arms("hamstrings", 0.4, -0.9, 0.0)
+    assert abs(arms["knee_angle"] - exact["knee_angle"]) <= p.max_moment_arm
+
+
+def test_joint_torque_expressions_match_numerical_torques(polys):
+    sel = {m: polys[m] for m in ("soleus", "gastrocnemius", "vasti")}
+    tau = mu.joint_torque_expressions(sel)
+    F = {m: 1000.0 * (i + 1) for i, m in enumerate(sel)}
+    subs = {sm.Symbol(f"F_{m}", nonnegative=True): f for m, f in F.items()}
+    subs.update({mu.ANGLE_SYMBOLS["hip_flexion"]: 0.2, mu.ANGLE_SYMBOLS["knee_angle"]: -0.5,
+                 mu.ANGLE_SYMBOLS["ankle_angle"]: 0.1})
+    num = mu.joint_torques(F, 0.2, -0.5, 0.1)
+    bound = sum(F[m] * sel[m].max_moment_arm for m in sel)
+    for j in mu.JOINTS:
+        assert abs(float(tau[j].subs(subs)) - num[j]) <= bound + 1e-9
+    assert tau["hip_flexion"] == 0
+
+
+def test_polynomial_bad_inputs_are_named():
+    with pytest.raises(ValueError, match="degree"):
+        mu.path_polynomial("soleus", degree=0)
+    with pytest.raises(ValueError, match="n must be"):
+        mu.path_polynomial("soleus", degree=5, n=4)
+    with pytest.raises(ValueError, match="ranges"):
+        mu.path_polynomial("soleus", ranges={"ankle_angle": (0.5, -0.5)})
+    with pytest.raises(ValueError, match="forces lacks"):
+        mu.joint_torque_expressions({"soleus": mu.path_polynomial("soleus")}, forces={})

@@ -142,6 +142,7 @@ __all__ = [
     "sec_strain_at_fo", "MuscleParameters", "opensim_parameters", "Muscle", "leg_muscles",
     "isometric_equilibrium", "contraction_velocity", "muscle_derivatives",
     "GAIT10DOF18MUSC", "path_length", "moment_arms", "joint_torques",
+    "ANGLE_SYMBOLS", "FIT_RANGES", "PathPolynomial", "path_polynomial", "joint_torque_expressions",
 ]
 
 #: SEC stiffness K [-] (Miller & Hamill 2009, Appendix B.5).
@@ -1136,3 +1137,158 @@ class Muscle:
 def leg_muscles(width: float = FALLBACK_WIDTH, ft: float = FALLBACK_FT, scale: float = 1.0) -> dict:
     """The eight muscles of one leg (:func:`opensim_parameters` with their paths), by name."""
     return {m: Muscle(opensim_parameters(m, width, ft, scale), scale=scale) for m in MUSCLES}
+
+
+# ---------------------------------------------------------------------------
+# polynomial paths (the paper's form), as SymPy expressions
+# ---------------------------------------------------------------------------
+
+#: Joint-angle symbols of the polynomial paths [rad].
+ANGLE_SYMBOLS = {j: sm.Symbol(f"q_{j}", real=True) for j in JOINTS}
+
+#: Joint ranges [rad] over which :func:`path_polynomial` fits (a running stride, with margin).
+FIT_RANGES = {"hip_flexion": (-0.5, 1.3), "knee_angle": (-2.0, 0.0), "ankle_angle": (-0.7, 0.5)}
+
+
+@dataclass(frozen=True)
+class PathPolynomial:
+    """A muscle's path length as a polynomial of the joint angles it crosses (Miller & Hamill's form).
+
+    Attributes
+    ----------
+    muscle : str
+    joints : tuple of str
+        The joints the muscle crosses (of :data:`JOINTS`).
+    degree : int
+        Total degree of the polynomial.
+    length : sympy.Expr
+        L_m [m] in the symbols :data:`ANGLE_SYMBOLS` [rad].
+    moment_arms : dict
+        Joint -> ``-dL_m/dq`` [m], SymPy expressions (differentiated, so
+        lengths and moment arms are consistent by construction).
+    rms_length, max_length : float
+        RMS and largest error of the length against :func:`path_length` on
+        the fitting grid [m].
+    rms_moment_arm, max_moment_arm : float
+        RMS and largest error of the moment arms against :func:`moment_arms`
+        on the grid [m].
+    ranges : dict
+        The fitted range of each joint [rad].
+    """
+
+    muscle: str
+    joints: tuple
+    degree: int
+    length: sm.Expr
+    moment_arms: Mapping[str, sm.Expr]
+    rms_length: float
+    max_length: float
+    rms_moment_arm: float
+    max_moment_arm: float
+    ranges: Mapping[str, tuple]
+
+    def __call__(self, hip=0.0, knee=0.0, ankle=0.0):
+        """(L_m [m], {joint: r [m]}) evaluated at the angles [rad]."""
+        args = [ANGLE_SYMBOLS[j] for j in JOINTS]
+        h, k, a = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (hip, knee, ankle)))
+        length = sm.lambdify(args, self.length, "numpy")(h, k, a) + 0 * h
+        arms = {j: sm.lambdify(args, e, "numpy")(h, k, a) + 0 * h for j, e in self.moment_arms.items()}
+        return _out(length), {j: _out(v) for j, v in arms.items()}
+
+
+def path_polynomial(muscle: str, degree: int | None = None, scale: float = 1.0,
+                    ranges: Mapping[str, tuple] | None = None, n: int | None = None) -> PathPolynomial:
+    """Fit the path length of a muscle with a polynomial of the joint angles it crosses.
+
+    Miller & Hamill used such polynomials, fitted to the OpenSim model; this
+    is the same construction on gait10dof18musc's paths: least squares on a
+    regular grid of the crossed joints' angles, all monomials up to total
+    ``degree``.  The moment arms are the polynomial's derivatives, so a
+    model that uses them conserves the muscle's work exactly.
+
+    Parameters
+    ----------
+    muscle : str
+        One of :data:`MUSCLES`.
+    degree : int, optional
+        Total degree, >= 1 (default 5 for a one-joint muscle, 4 for a
+        two-joint one).
+    scale : float, optional
+        Scale of the geometry [-], > 0.
+    ranges : mapping, optional
+        Joint -> (low, high) [rad] (default :data:`FIT_RANGES`).
+    n : int, optional
+        Grid points per joint, >= degree + 2 (default 41 for one joint, 21 for two).
+
+    Returns
+    -------
+    PathPolynomial
+    """
+    _muscle_name(muscle)
+    crosses = [j for j in JOINTS if _crosses(muscle)[j]]
+    nj = len(crosses)
+    if degree is None:
+        degree = 5 if nj == 1 else 4
+    if not isinstance(degree, int) or isinstance(degree, bool) or degree < 1:
+        raise ValueError(f"degree must be an integer >= 1, got {degree!r}")
+    n = (41 if nj == 1 else 21) if n is None else n
+    if not isinstance(n, int) or isinstance(n, bool) or n < degree + 2:
+        raise ValueError(f"n must be an integer >= degree + 2 = {degree + 2}, got {n!r}")
+    rng = dict(FIT_RANGES if ranges is None else ranges)
+    for j in crosses:
+        if j not in rng:
+            raise ValueError(f"ranges must give a range for {j!r}")
+        lo, hi = (checks.finite(f"ranges[{j!r}]", v) for v in rng[j])
+        if not lo < hi:
+            raise ValueError(f"ranges[{j!r}] must be (low, high) with low < high, got {rng[j]!r}")
+        rng[j] = (lo, hi)
+    grids = np.meshgrid(*[np.linspace(*rng[j], n) for j in crosses], indexing="ij")
+    q = {j: np.zeros(grids[0].shape) for j in JOINTS}
+    for j, g in zip(crosses, grids):
+        q[j] = g
+    qs = [q[j].ravel() for j in JOINTS]
+    lengths = np.asarray(path_length(muscle, *qs, scale=scale))
+    arms = moment_arms(muscle, *qs, scale=scale)
+    import itertools
+    exps = [e for e in itertools.product(range(degree + 1), repeat=nj) if sum(e) <= degree]
+    cols = [np.prod([q[j].ravel() ** p for j, p in zip(crosses, e)], axis=0) for e in exps]
+    A = np.stack(cols, axis=1)
+    coef, *_ = np.linalg.lstsq(A, lengths, rcond=None)
+    syms = [ANGLE_SYMBOLS[j] for j in crosses]
+    expr = sum(sm.Float(c, 15) * sm.Mul(*[s ** p for s, p in zip(syms, e)]) for c, e in zip(coef, exps))
+    arm_exprs = {j: (-sm.diff(expr, ANGLE_SYMBOLS[j]) if j in crosses else sm.Integer(0)) for j in JOINTS}
+    fit = A @ coef
+    args = [ANGLE_SYMBOLS[j] for j in JOINTS]
+    arm_err = np.concatenate([sm.lambdify(args, arm_exprs[j], "numpy")(*qs) - np.asarray(arms[j])
+                              for j in crosses])
+    return PathPolynomial(muscle, tuple(crosses), degree, expr, arm_exprs,
+                          float(np.sqrt(np.mean((fit - lengths) ** 2))), float(np.max(np.abs(fit - lengths))),
+                          float(np.sqrt(np.mean(arm_err ** 2))), float(np.max(np.abs(arm_err))),
+                          {j: rng[j] for j in crosses})
+
+
+def joint_torque_expressions(paths: Mapping[str, PathPolynomial], forces: Mapping[str, sm.Expr] | None = None
+                             ) -> dict:
+    """Joint torques of muscle tensions as SymPy expressions, ``tau_j = sum_m F_m r_mj(q)`` [N m].
+
+    Parameters
+    ----------
+    paths : mapping
+        Muscle name -> :class:`PathPolynomial`.
+    forces : mapping, optional
+        Muscle name -> tension expression [N] (default: a symbol ``F_<muscle>``).
+
+    Returns
+    -------
+    dict
+        Joint (of :data:`JOINTS`) -> torque expression in :data:`ANGLE_SYMBOLS`
+        and the forces, for a model whose equations are derived and compiled
+        with SymPy.
+    """
+    if not isinstance(paths, Mapping) or not all(isinstance(p, PathPolynomial) for p in paths.values()):
+        raise ValueError("paths must map muscle names to PathPolynomial")
+    forces = {m: sm.Symbol(f"F_{m}", nonnegative=True) for m in paths} if forces is None else forces
+    missing = [m for m in paths if m not in forces]
+    if missing:
+        raise ValueError(f"forces lacks the muscle(s) {missing}")
+    return {j: sum((forces[m] * p.moment_arms[j] for m, p in paths.items()), sm.Integer(0)) for j in JOINTS}
