@@ -348,6 +348,7 @@
     var cells = root.querySelectorAll("td.rie-metric");
     var clipId = (root.id || "rie") + "-clip";
     var updates = 0;
+    var needsAcc = data.metrics.indexOf("max deceleration of m1 (g)") >= 0;
 
     /* The model the dropdowns select (index into data.models), or -1. */
     function choice() {
@@ -388,7 +389,7 @@
       var p = params(ci), model = models[ci];
       var s = data.settings;
       var run = sim.simulate(model, p, {tEnd: data.tEnd, dt: s.dt, rtol: s.rtol, atol: s.atol,
-                                        hMax: s.hMax});
+                                        hMax: s.hMax, accelerations: needsAcc});
       var values = run.ok ? simMetrics(sim, run, data.metrics, data.rule, run.bodyWeight, model.G,
                                            data.transientMinForce) : null;
       return {run: run, p: p, values: values, choice: ci};
@@ -494,6 +495,8 @@
     if (note) { note.style.display = "none"; }
     /* For tests and readers' scripts: the last result. */
     root.rieResult = function () { return root._rieLast; };
+    /* Simulate and redraw again at the same controls (e.g. to time it). */
+    root.rieRerun = function () { last = null; update(); };
     update();
   }
 

@@ -309,6 +309,7 @@
     var hMax = settings.hMax === undefined ? 1e-3 : settings.hMax;
     var maxSteps = settings.maxSteps === undefined ? 1000000 : settings.maxSteps;
     var stop = settings.stopAtTakeoff === undefined ? true : settings.stopAtTakeoff;
+    var accelerations = settings.accelerations === undefined ? true : settings.accelerations;
     var n = model.nState / 2;
     var y0 = new Float64Array(model.nState);
     for (var i = 0; i < n; i++) { y0[n + i] = p[model.velocity[i]]; }
@@ -326,9 +327,11 @@
       model.out(run.y[i], p, o);
       for (k = 0; k < no; k++) { cols[k][i] = o[k]; if (!isFinite(o[k])) { finite = false; } }
       if (o[0] > fMax) { fMax = o[0]; }
-      model.rhs(0.0, run.y[i], p, dy);          // accelerations, as runimpact.simulate
-      for (k = n; k < 2 * n; k++) { if (!isFinite(dy[k])) { finite = false; } }
-      a1[i] = dy[n];
+      if (accelerations) {
+        model.rhs(0.0, run.y[i], p, dy);        // accelerations, as runimpact.simulate
+        for (k = n; k < 2 * n; k++) { if (!isFinite(dy[k])) { finite = false; } }
+        a1[i] = dy[n];
+      }
       x.push(run.y[i].subarray(0, n));
     }
     if (!finite) {
