@@ -482,6 +482,9 @@ def cc_velocity(f_m, f_max, l_opt, activation=1.0, fl=1.0, ft=FALLBACK_FT, plate
     return _out(np.where(f <= fov, con, ecc))
 
 
+_SLOPE_FUNCS: list = []     # the two slopes, lambdified once
+
+
 def force_velocity_slopes(f_max, l_opt, activation=1.0, fl=1.0, ft=FALLBACK_FT,
                           plateau=ECCENTRIC_PLATEAU) -> dict:
     """dv/dF_m of the concentric and the eccentric branch at F_m = F_ov, derived symbolically.
@@ -498,10 +501,10 @@ def force_velocity_slopes(f_max, l_opt, activation=1.0, fl=1.0, ft=FALLBACK_FT,
         [m/(s N)]; the reading of B9--B10 makes the three equal.
     """
     p = _fv_params(f_max, activation, fl, ft, plateau, l_opt)
-    con, ecc = force_velocity_slope_expressions()
-    args = [SYMBOLS[a] for a in _FV_ARGS]
-    fcon = sm.lambdify(args, con)
-    fecc = sm.lambdify(args, ecc)
+    if not _SLOPE_FUNCS:
+        args = [SYMBOLS[a] for a in _FV_ARGS]
+        _SLOPE_FUNCS.extend(sm.lambdify(args, e) for e in force_velocity_slope_expressions())
+    fcon, fecc = _SLOPE_FUNCS
     fo, a, fl_, a_r, b_r, lo, cs = p
     fov = fo * a * fl_
     hill_a = a_r * fo * fl_ * a ** 0.7
