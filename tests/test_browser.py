@@ -432,3 +432,47 @@ def test_grid_explorer_dropdown_and_value_spaced_slider(browser, grid_url):
     assert page.locator("td.rie-metric").first.inner_text() == "0.1974"
     assert p.errors == []
     p.close()
+
+
+# How JupyterLab shows a trusted text/html output, in a live session and in a
+# reopened notebook alike (@jupyterlab/rendermime renderHTML): innerHTML, then
+# every script replaced by a fresh copy so that it runs.
+_JUPYTERLAB_RENDER = """(html) => {
+  const host = document.createElement('div');
+  host.className = 'jp-OutputArea-output';
+  document.body.appendChild(host);
+  host.innerHTML = html;
+  for (const script of Array.from(host.getElementsByTagName('script'))) {
+    if (!script.parentNode) continue;
+    const clone = document.createElement('script');
+    for (const a of Array.from(script.attributes)) clone.setAttribute(a.name, a.value);
+    clone.textContent = script.textContent;
+    script.parentNode.replaceChild(clone, script);
+  }
+}"""
+
+
+def test_explorer_output_works_as_jupyterlab_renders_a_saved_notebook(browser, sim_url,
+                                                                     sim_explorer):
+    """The explorer is one HTML output: no widget model to lose ("model not
+    found"), so a reopened notebook (its saved outputs rendered again, no
+    kernel) shows a working explorer, and so does a second output."""
+    html = sim_explorer.to_html()            # as a notebook cell outputs it (scripts inline)
+    for _reopen in range(2):
+        p = _Page(browser, sim_url)
+        page = p.page
+        page.goto("about:blank")                 # nothing loaded: no script, no kernel
+        assert page.evaluate("() => window.runimpactExplorer === undefined")
+        page.evaluate(_JUPYTERLAB_RENDER, html)
+        page.evaluate(_JUPYTERLAB_RENDER, sim_explorer.to_html())
+        page.wait_for_function(
+            "() => document.querySelectorAll(\"div.rie-root[data-rie-mounted='1']\").length == 2")
+        for k in range(2):
+            root = page.locator("div.rie-root").nth(k)
+            before = root.locator("td.rie-metric").first.inner_text()
+            root.locator("input.rie-slider").last.evaluate(
+                "el => { el.value = '0.95'; el.dispatchEvent(new Event('input')); }")
+            assert root.locator("td.rie-metric").first.inner_text() != before
+            assert root.locator(".rie-nojs").is_hidden()
+        assert p.errors == []
+        p.close()

@@ -254,6 +254,28 @@ def _increasing(values: Sequence[Any]) -> bool:
     return len(nums) == len(values) >= 2 and all(a < b for a, b in zip(nums, nums[1:]))
 
 
+def _bootstrap(root_id: str) -> str:
+    """The script that mounts one explorer block.
+
+    It finds the block next to itself (``document.currentScript``), so it
+    also works where a front end inserts the output before it is in the
+    document; when ``runimpact-explorer.js`` is not there yet (the page loads
+    it later), it queues the block and tries again for a few seconds.  A
+    notebook front end that runs an output's scripts (JupyterLab and the
+    classic notebook do, for trusted outputs, also after reopening a saved
+    notebook) shows a working explorer, with or without a kernel.
+    """
+    return (
+        "<script>(function(){var id=" + json.dumps(root_id) + ",s=document.currentScript;"
+        "function root(){return (s&&s.parentNode&&s.parentNode.querySelector('#'+id))||"
+        "document.getElementById(id);}"
+        "function go(n){var E=window.runimpactExplorer,r=root();"
+        "if(E&&E.version>=2&&r){E.mount(r);}else{if(n===0){(window.runimpactExplorerQueue="
+        "window.runimpactExplorerQueue||[]).push(id);}if(n<50){setTimeout(function(){go(n+1);},"
+        "100);}}}go(0);})();</script>"
+    )
+
+
 def _script_safe(text: str) -> str:
     """Make text safe inside a ``<script>`` element."""
     return text.replace("</", "<\\/").replace("<!--", "<\\!--")
@@ -615,10 +637,7 @@ class Explorer:
         if js is not None:
             html.append(f"<script>{_script_safe(js)}</script>")
         html.append(
-            "<script>(function(){var id=" + json.dumps(root_id) + ";"
-            "if(window.runimpactExplorer){window.runimpactExplorer.mount("
-            "document.getElementById(id));}else{(window.runimpactExplorerQueue="
-            "window.runimpactExplorerQueue||[]).push(id);}})();</script>"
+            _bootstrap(root_id)
         )
         return "".join(html)
 
@@ -1437,11 +1456,7 @@ class SimulationExplorer:
             html.append("<script>(window.runimpactModels=window.runimpactModels||{})"
                         f"[{json.dumps(key)}]={_script_safe(self._js[name].source)};</script>")
         html.append(
-            "<script>(function(){var id=" + json.dumps(root_id) + ";"
-            "if(window.runimpactExplorer&&window.runimpactExplorer.version>=2){"
-            "window.runimpactExplorer.mount(document.getElementById(id));}else{"
-            "(window.runimpactExplorerQueue=window.runimpactExplorerQueue||[]).push(id);}})();"
-            "</script>")
+            _bootstrap(root_id))
         return "".join(html)
 
     def __repr__(self) -> str:
