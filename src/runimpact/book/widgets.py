@@ -122,6 +122,7 @@ _ML, _MR, _MT, _MB = 64.0, 16.0, 16.0, 48.0
 
 _JS_FILENAME = "runimpact-explorer.js"
 _REF_COLOUR = "#666666"
+_REF_DASHES = ("6 4", "2 3", "10 3 2 3")
 
 _display_counter = itertools.count(1)
 
@@ -389,7 +390,7 @@ def _svg_plot(d: Mapping[str, Any], x, ys, *, clip_id: str = "rie-clip",
     for i, r in enumerate(reference):
         pts = " L".join(f"{sx(a):.1f},{sy(b):.1f}" for a, b in zip(list(r["x"]), list(r["y"])))
         out.append(f'<path class="rie-reference" data-reference="{i}" stroke="{_REF_COLOUR}" '
-                   f'stroke-dasharray="6 4" d="M{pts}"/>')
+                   f'stroke-dasharray="{_REF_DASHES[i % 3]}" d="M{pts}"/>')
     out.append("</g>")
     out.append('<g class="rie-legend" font-size="12" fill="currentColor">')
     for i, label in enumerate(d["curves"]):
@@ -406,7 +407,7 @@ def _svg_plot(d: Mapping[str, Any], x, ys, *, clip_id: str = "rie-clip",
         lx = _ML + pw - 8
         out.append(
             f'<line x1="{lx - 22:g}" y1="{ly - 4:g}" x2="{lx - 4:g}" y2="{ly - 4:g}" '
-            f'stroke="{_REF_COLOUR}" stroke-width="2" stroke-dasharray="6 4"/>'
+            f'stroke="{_REF_COLOUR}" stroke-width="2" stroke-dasharray="{_REF_DASHES[i % 3]}"/>'
             f'<text x="{lx - 26:g}" y="{ly:g}" text-anchor="end">{escape(r["label"])}</text>'
         )
     out.append("</g></svg>")

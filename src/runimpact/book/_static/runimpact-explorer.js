@@ -33,6 +33,7 @@
   var SVGNS = "http://www.w3.org/2000/svg";
   var W = 640, H = 360, ML = 64, MR = 16, MT = 16, MB = 48;
   var REF = "#666666";
+  var DASHES = ["6 4", "2 3", "10 3 2 3"];
   var PALETTE = ["#0072B2", "#D55E00", "#009E73", "#CC79A7",
                  "#E69F00", "#56B4E9", "#000000", "#F0E442"];
 
@@ -147,6 +148,7 @@
       legend.appendChild(node("text", {x: lx - 26, y: ly, "text-anchor": "end"}, data.curves[j]));
     }
     svg.appendChild(legend);
+    legendBackground(legend);
   }
 
   function mount(root) {
@@ -272,12 +274,28 @@
       var pts = [];
       for (var i = 0; i < refs[k].x.length; i++) { pts.push(r1(sx(refs[k].x[i])) + "," + r1(sy(refs[k].y[i]))); }
       g.appendChild(node("path", {"class": "rie-reference", "data-reference": k, stroke: REF,
-        "stroke-dasharray": "6 4", d: "M" + pts.join(" L")}));
+        "stroke-dasharray": DASHES[k % DASHES.length], d: "M" + pts.join(" L")}));
       var ly = MT + 14 + 16 * (curves.length + k), lx = ML + pw - 8;
       legend.appendChild(node("line", {x1: lx - 22, y1: ly - 4, x2: lx - 4, y2: ly - 4,
-        stroke: REF, "stroke-width": "2", "stroke-dasharray": "6 4"}));
+        stroke: REF, "stroke-width": "2", "stroke-dasharray": DASHES[k % DASHES.length]}));
       legend.appendChild(node("text", {x: lx - 26, y: ly, "text-anchor": "end"}, refs[k].label));
     }
+    legendBackground(legend);
+  }
+
+  /* A translucent box behind the legend, so that curves under it do not
+   * make it unreadable. */
+  function legendBackground(legend) {
+    var old = legend.querySelector("rect.rie-legend-bg");
+    if (old) { legend.removeChild(old); }
+    if (!legend.getBBox || !legend.firstChild) { return; }
+    var bb;
+    try { bb = legend.getBBox(); } catch (err) { return; }
+    if (!bb || !bb.width) { return; }
+    var bg = node("rect", {"class": "rie-legend-bg", x: r1(bb.x - 4), y: r1(bb.y - 2),
+      width: r1(bb.width + 8), height: r1(bb.height + 4), rx: "3",
+      style: "fill: var(--pst-color-background, #fff); fill-opacity: 0.85; stroke: none"});
+    legend.insertBefore(bg, legend.firstChild);
   }
 
   function simMetrics(sim, run, names, rule, bw, G0, minForceBW) {
