@@ -2,53 +2,59 @@
 
 An *explorer* shows one or more curves (for example the vertical ground
 reaction force in body weights against time in milliseconds) as a function
-of a few model parameters set with sliders, together with a small table of
-scalar metrics (for example the impact peak in body weights).
+of a few model parameters, set with sliders and dropdowns, together with a
+small table of scalar metrics (for example the impact peak in body weights).
+There are two kinds.
 
-How it works
-------------
+Explorers that simulate in the page (:func:`simulation_explorer`)
+------------------------------------------------------------------
+The page gets the model itself: its equations printed as JavaScript from the
+same SymPy system the library compiles (:mod:`runimpact.jscodegen`), and
+``_static/runimpact-sim.js``, a port of the library's Dormand--Prince
+integrator (:func:`runimpact.integrate.dopri5`) and of the metrics of
+:mod:`runimpact.metrics` (impact peak, impact transient, active peak,
+loading rates).  Every move of a slider (continuous, ``step="any"``) or of a
+dropdown (a categorical choice: shoe, soil, shoe law) simulates from
+touchdown again with :func:`runimpact.simulate`'s settings and redraws, in
+a few milliseconds; ``tests/test_jscodegen.py`` and ``tests/test_browser.py``
+check the page's numbers against :func:`runimpact.simulate`.  Fixed
+reference curves (the published or measured curve) are drawn dashed beside
+the reader's.  Use it for every model that :func:`~runimpact.simulate` runs
+(the mass-spring-damper and spring-mass models).
+
+Explorers of a precomputed grid (:func:`explorer`)
+---------------------------------------------------
+Where a point cannot be computed in the page -- a fit, a search for a
+periodic gait, a planar multibody model, a frequency response --
 :func:`explorer` evaluates ``compute(**params)`` at every point of a small
 parameter grid (the cartesian product of the values given for each
 control), decimates each curve to at most ``max_points`` samples (keeping
 the minimum and maximum of every bucket so that sharp impact peaks
-survive), rounds every number to 4 significant digits and stores the
-result as compact JSON.  The returned :class:`Explorer` has a
-``_repr_mimebundle_`` with two representations:
+survive), rounds every number to 4 significant digits and stores the result
+as compact JSON.  Numeric controls are value-spaced sliders that snap to the
+nearest grid value; named options are dropdowns; the block says that it is
+a grid and, with ``note``, why.
 
-``text/html``
-    A self-contained block: the JSON grid, one ``<input type="range">`` per
-    control, an inline SVG line plot (axes, tick labels, legend) and a
-    metrics table.  The SVG and the table are first drawn in Python for the
-    default parameters, so the block is never blank; the small vanilla
-    JavaScript file ``runimpact/book/_static/runimpact-explorer.js`` then enables the
-    sliders and redraws the plot and the table from the grid on every
-    ``input`` event.  No kernel and no network are needed.
-``application/vnd.jupyter.widget-view+json``
-    A live ipywidgets view (one ``SelectionSlider`` per control, a PNG
-    image drawn with Matplotlib and an HTML metrics table) that calls
-    ``compute`` again at full resolution for the chosen grid point.  A live
-    Jupyter front end with the widget manager shows this one.
-
-The book (``_config.yml``) tells myst-nb to prefer ``text/html`` over the
-widget view, so the HTML pages show the client-side explorer.
-
-Why a precomputed grid drawn client-side
-----------------------------------------
-* Embedded ipywidgets state (what ``nbclient`` stores and myst-nb embeds)
-  renders the widgets in a static page, but moving a slider cannot
-  recompute anything: there is no kernel, so the plot stays frozen.
-* Thebe, Binder or JupyterLite need a remote kernel, a network connection
-  or a large WebAssembly download; the book must work offline and from a
-  plain file server.
-* A grid of a few hundred points with curves of at most 400 samples is a
-  few hundred kilobytes of JSON, which is cheap to ship and instant to
-  redraw.  The price is that only the grid values can be chosen.
+One representation, in the book and in a notebook
+-------------------------------------------------
+Both return an object whose ``_repr_mimebundle_`` is a self-contained
+``text/html`` block: the controls, an inline SVG plot and the metrics table
+drawn in Python for the default parameters (so the block is never blank and
+prints), the data as JSON, and the scripts; ``runimpact-explorer.js`` enables
+the controls and redraws on every ``input`` event.  No kernel and no network
+are needed.  The same block is what a live notebook shows: JupyterLab and
+the classic notebook run the scripts of trusted outputs, also in a saved and
+reopened notebook, so there is no widget model to lose ("model not found")
+and the plot follows the slider while it is dragged.  (A grid explorer's
+:meth:`Explorer.widget` still builds an ipywidgets view that recomputes in
+the kernel, for code that wants one.)
 
 The JavaScript is inlined in the HTML block by default (so the block also
-works in a classic notebook or any HTML viewer that runs scripts).  Set the
+works in a notebook or any HTML viewer that runs scripts).  Set the
 environment variable ``RUNIMPACT_EXPLORER_JS=external`` before executing a
-notebook to leave the script out; the page must then load
-``runimpact-explorer.js`` itself (the book does, with ``html_js_files``).
+notebook to leave ``runimpact-explorer.js`` out; the page must then load it
+itself (the book does, with ``html_js_files``).  ``runimpact-sim.js`` is
+always inlined in a simulating block.
 
 Units are whatever ``compute`` returns; state them in ``x_label``,
 ``y_label``, the control labels and the metric names, e.g.
@@ -87,7 +93,11 @@ import numpy as np
 __all__ = [
     "DEFAULT_MAX_GRID",
     "DEFAULT_MAX_POINTS",
+    "SIM_METRICS",
     "Explorer",
+    "SimulationExplorer",
+    "Slider",
+    "simulation_explorer",
     "decimate_indices",
     "explorer",
     "javascript_source",
