@@ -87,7 +87,10 @@ def test_downloaded_chapter_runs_in_a_fresh_venv(tmp_path):
                RUNIMPACT_DATA=str(data_dir), RUNIMPACT_CACHE_DIR=str(tmp_path / "cache"),
                RUNIMPACT_DATA_CACHE=str(tmp_path / "download-cache"),
                MPLBACKEND="Agg", JUPYTER_PLATFORM_DIRS="1",
-               HOME=str(tmp_path / "home"))
+               HOME=str(tmp_path / "home"),
+               # pip's download cache is only a cache: reuse the user's.
+               PIP_CACHE_DIR=os.environ.get("PIP_CACHE_DIR")
+               or str(Path.home() / ".cache" / "pip"))
     (tmp_path / "home").mkdir()
     pip = subprocess.run(
         [str(py), "-m", "pip", "install", "-q", "-c", str(ROOT / "requirements.lock"),
