@@ -1264,14 +1264,14 @@ class SimulationExplorer:
         self.defaults = []
         first = self._values[default_choice]
         for s in sliders:
-            if s.default is None:
+            d = s.default
+            if d is None:               # the model's own value (the slider is not changed)
                 name, (f, o) = next(iter(s.params.items()))
                 d = 1.0 if s.relative else (first[name] - o) / f
                 if not s.lo <= d <= s.hi:
                     raise ValueError(f"slider {s.label!r}: the model's value {d:g} lies outside "
                                      f"[{s.lo:g}, {s.hi:g}]; give a default")
-                s.default = d
-            self.defaults.append(s.default)
+            self.defaults.append(d)
 
     def _model_key(self, name) -> str:
         """Key of the printed equations of model ``name``; models of the same
