@@ -476,3 +476,34 @@ def test_explorer_output_works_as_jupyterlab_renders_a_saved_notebook(browser, s
             assert root.locator(".rie-nojs").is_hidden()
         assert p.errors == []
         p.close()
+
+
+def test_simulating_explorer_reports_a_motion_no_runner_makes(browser, tmp_path):
+    """A ground contact too soft to hold the body: the page says so, as
+    runimpact.simulate warns (PhysicsWarning), instead of showing a stance."""
+    import runimpact as ri
+    from runimpact.book import widgets
+
+    from runimpact.simulate import PhysicsWarning
+
+    with pytest.warns(PhysicsWarning):
+        ri.simulate(ri.model("derrick"), 0.6, params={"k1": 100.0, "c1": 0.0})
+    ex = widgets.simulation_explorer(
+        ri.model("derrick"), [widgets.Slider("k1 (kN/m)", 0.1, 300.0, {"k1": 1e3}),
+                              widgets.Slider("c1 (N s/m)", 0.0, 1000.0, "c1")],
+        title="soft ground", t_end=0.6)
+    page_file = tmp_path / "soft.html"
+    page_file.write_text("<!doctype html><html><body>" + ex.to_html(inline_js=True)
+                         + "</body></html>", encoding="utf-8")
+    page = browser.new_page()
+    try:
+        page.goto(page_file.as_uri())
+        page.wait_for_selector("div.rie-root[data-rie-mounted='1']", state="attached")
+        status = page.locator(".rie-status")
+        assert status.inner_text() == ""
+        sliders = page.locator("input.rie-slider")
+        sliders.nth(1).evaluate("el => { el.value = '0'; el.dispatchEvent(new Event('input')); }")
+        sliders.nth(0).evaluate("el => { el.value = '0.1'; el.dispatchEvent(new Event('input')); }")
+        assert "Not a runner's motion: body m1 moved" in status.inner_text()
+    finally:
+        page.close()

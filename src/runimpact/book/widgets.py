@@ -1163,6 +1163,12 @@ class Slider:
         return f"Slider({self.label!r}, {self.lo:g}, {self.hi:g}, {list(self.params)})"
 
 
+def _max_body_displacement() -> float:
+    from ..models import MAX_BODY_DISPLACEMENT
+
+    return float(MAX_BODY_DISPLACEMENT)
+
+
 def _mass_list(model) -> list[str]:
     """Names of the mass parameters of the bodies, in the order of the coordinates."""
     return [b.mass for b in model.bodies] if hasattr(model, "bodies") else ["m", "m"]
@@ -1367,6 +1373,9 @@ class SimulationExplorer:
             "yUnit": self.y_unit, "metrics": self.metric_names, "rule": self.rule,
             "tEnd": self.t_end, "tShow": self.t_show,
             "transientMinForce": self.transient_min_force, "abscissa": self.abscissa,
+            "maxBodyDisplacement": _max_body_displacement(),
+            # MSD bodies only (a spring-mass runner's coordinates are not bodies)
+            "bodies": [[b.name for b in getattr(self.models[c], "bodies", ())] for c in choices],
             "settings": {"dt": self.settings["dt"], "rtol": self.settings["rtol"],
                          "atol": self.settings["atol"], "hMax": self.settings["h_max"]},
             "reference": [{"label": r["label"], "x": [float(_fmt(v)) for v in r["x"]],

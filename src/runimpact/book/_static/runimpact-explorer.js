@@ -477,7 +477,8 @@
         cells[i].textContent = res.values ? fmt(res.values[mi]) : "\u2014";
       }
       if (status) {
-        status.textContent = run.ok ? "" : "This simulation failed: " + run.message + ".";
+        status.textContent = run.ok ? implausible(run, res.choice) :
+          "This simulation failed: " + run.message + ".";
       }
     }
 
@@ -487,6 +488,22 @@
       for (var d = 0; d < selects.length; d++) { parts.push(selects[d].value); }
       for (var c = 0; c < sliders.length; c++) { parts.push(sliders[c].value); }
       return parts.join("|");
+    }
+
+    /* As runimpact.models.MSDModel.implausible: a body that sinks more than
+     * data.maxBodyDisplacement below its touchdown position. */
+    function implausible(run, ci) {
+      var names = data.bodies[ci] || [], out = [];
+      if (!data.maxBodyDisplacement) { return ""; }
+      for (var b = 0; b < names.length; b++) {
+        var d = -Infinity;
+        for (var i = 0; i < run.x.length; i++) { if (run.x[i][b] > d) { d = run.x[i][b]; } }
+        if (d > data.maxBodyDisplacement) {
+          out.push("body " + names[b] + " moved " + fmt(d) + " m below its touchdown position");
+        }
+      }
+      return out.length ? "Not a runner's motion: " + out.join("; ") +
+        " (the elements do not hold the body up)." : "";
     }
 
     function update() {
