@@ -88,10 +88,10 @@ def test_planned_chapters(targets):
     assert "unplanned" not in chapters.values()
     assert chapters["nl99.sweep.fzi_range"] == "liu-nigg"
     assert chapters["ln00.hard.impact_peak"] == "liu-nigg"
-    assert chapters["review.fig2.impact_peak"] == "multi-body"
+    assert chapters["review.fig2.impact_peak"] == "active-models"
     assert chapters[CLAIM_ID] == "one-body"
     assert chapters["wright98.pendulum.setup"] == "shoes"
-    assert chapters["mh09.shoe.slopes"] == "miller-hamill"
+    assert chapters["mh09.shoe.slopes"] == "tibial-loading"
     assert chapters["akyy12.objective"] == "pin-linked"
 
 

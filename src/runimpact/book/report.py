@@ -523,6 +523,7 @@ COMPARISON_MODULES = {
     "two-three-body": "runimpact.studies.two_three_body",
     "vibrations": "runimpact.studies.vibrations",
     "five-body": "runimpact.studies.five_body",
+    "tibial-loading": "runimpact.studies.tibial_loading",
 }
 
 

@@ -364,17 +364,17 @@ PLANNED_BY_SOURCE = {
     "nigg-liu-1999": "liu-nigg",
     "liu-nigg-2000": "liu-nigg",
     "wright-et-al-1998": "shoes",
-    "miller-hamill-2009": "miller-hamill",
+    "miller-hamill-2009": "tibial-loading",
     "allen-king-yeadon-2012": "pin-linked",
 }
 #: Planned chapter of the review's targets, by id (the review spans chapters).
 PLANNED_BY_ID = {
-    "review.fig2.impact_peak": "multi-body",
-    "review.fig2.active_peak": "multi-body",
+    "review.fig2.impact_peak": "active-models",
+    "review.fig2.active_peak": "active-models",
     "review.claim.one_body_single_peak": "one-body",
     "review.claim.ln_incorrect": "liu-nigg",
     "review.claim.passive_shoe_dependent": "multi-body",
-    "review.claim.active_constant_force": "multi-body",
+    "review.claim.active_constant_force": "active-models",
 }
 _REVIEW = "nikooyan-zadpoor-2011"
 
@@ -385,7 +385,7 @@ def planned_chapter(target: Target) -> str:
     By id for the review (``nikooyan-zadpoor-2011``: ``one-body`` or
     ``multi-body``, and ``liu-nigg`` for its claim about the LN model), else
     by source: Nigg & Liu 1999 and Liu & Nigg 2000 -> ``liu-nigg``, Wright
-    et al. -> ``shoes``, Miller & Hamill -> ``miller-hamill``, Allen et al.
+    et al. -> ``shoes``, Miller & Hamill -> ``tibial-loading``, Allen et al.
     -> ``pin-linked``.
     """
     if target.id in PLANNED_BY_ID:

@@ -31,10 +31,16 @@ Modules (chapter file in ``book/``)
 :mod:`~runimpact.studies.pin_linked` (``pin-linked``)
     Allen, King & Yeadon (2012): Table 1's arithmetic; the compliance a
     pin-linked model needs.
+:mod:`~runimpact.studies.active_models` (``active-models``)
+    The review's active models: the soft-tissue coupling retuned by a
+    pattern search when the shoe changes (costs J_f, J_v1, J_fv).
+:mod:`~runimpact.studies.tibial_loading` (``tibial-loading``)
+    Miller & Hamill (2009), first part: the series elastic element at 4 %
+    strain and Appendix A's wobbling masses of both subjects.
 """
 
-from . import (five_body, liu_nigg, liu_nigg_validation, one_body_models, pin_linked, shoes,
-               two_three_body, vibrations)
+from . import (active_models, five_body, liu_nigg, liu_nigg_validation, one_body_models,
+               pin_linked, shoes, tibial_loading, two_three_body, vibrations)
 
-__all__ = ["five_body", "liu_nigg", "liu_nigg_validation", "one_body_models", "pin_linked",
-           "shoes", "two_three_body", "vibrations"]
+__all__ = ["active_models", "five_body", "liu_nigg", "liu_nigg_validation", "one_body_models",
+           "pin_linked", "shoes", "tibial_loading", "two_three_body", "vibrations"]
