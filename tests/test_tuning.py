@@ -203,6 +203,7 @@ def test_planted_optimum_is_recovered(cost):
     assert t.fun < 1e-3 * t.fun_start
 
 
+@pytest.mark.filterwarnings("ignore::runimpact.fit.FitBoundWarning")   # J_f's c2 ends on its bound
 def test_search_agrees_with_the_dense_grid(active):
     k2, c2 = np.geomspace(1e3, 1e5, 25), np.geomspace(50.0, 5e3, 25)
     land = active.landscape(HARD, k2, c2)
