@@ -23,14 +23,16 @@ solve_ivp
     step and output grid; timed on the first 30 evaluations of the J_f
     search and scaled to the whole search (the output says so).
 
-The script prints the time of each, the ratios, and whether the library's
-full tuning stays within 1 s (the target); exit status 1 if it does not or
-if the three methods disagree on the cost at the optimum by more than 1e-6
-(relative).
+The script prints the wall time of each (and the library's CPU time, less
+affected by other jobs on a shared machine), the ratios, the load average,
+and whether the library's full tuning stays within 1 s of wall time (the
+target); exit status 1 if it does not or if the library and the naive loop
+disagree on any cost by more than 1e-6 (relative).
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 import warnings
@@ -86,11 +88,13 @@ def main() -> int:
         naive_features(active, shoe, [[6e3, 650.0]])
         ivp_features(active, shoe, [[6e3, 650.0]])
         lib = {}
+        cpu = {}
         for c in tu.COSTS:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             tn = active.tune(shoe, c)
             lib[c] = (time.perf_counter() - t0, tn)
-    print(f"{'cost':6} {'evaluations':>11} {'library (s)':>12} {'naive loop (s)':>15} {'ratio':>6}")
+            cpu[c] = time.process_time() - c0
+    print(f"{'cost':6} {'evaluations':>11} {'library (s)':>12} {'(CPU s)':>8} {'naive loop (s)':>15} {'ratio':>6}")
     ok = True
     for c, (dt, tn) in lib.items():
         pts = np.exp(tn.search.points)
@@ -105,7 +109,7 @@ def main() -> int:
         agree = np.allclose(j, j_lib, rtol=1e-6, atol=1e-12)
         ok &= agree and dt <= TARGET_S
         n = tn.search.nfev + 50
-        print(f"{c:6} {n:11d} {dt:12.3f} {dt_naive * n / len(X):15.3f} {dt_naive * n / len(X) / dt:6.1f}"
+        print(f"{c:6} {n:11d} {dt:12.3f} {cpu[c]:8.3f} {dt_naive * n / len(X):15.3f} {dt_naive * n / len(X) / dt:6.1f}"
               f"{'' if agree else '  (costs differ!)'}")
     dt, tn = lib["J_f"]
     X = np.exp(tn.search.points[:N_SUBSET])
@@ -116,7 +120,9 @@ def main() -> int:
     dev = max(abs(a["p1"] / b["p1"] - 1) for a, b in zip(rows, ref) if np.isfinite(a["p1"]))
     print(f"J_f with solve_ivp RK45 (first {len(X)} evaluations, scaled to {tn.search.nfev + 50}): "
           f"{dt_ivp:.2f} s, ratio {dt_ivp / dt:.0f}x; largest impact-peak difference {dev:.1e}")
-    print(f"target: a full tuning <= {TARGET_S:g} s: {'met' if ok else 'NOT met'}")
+    print(f"target: a full tuning <= {TARGET_S:g} s (wall time): {'met' if ok else 'NOT met'}; "
+          f"CPU time of the slowest tuning {max(cpu.values()):.3f} s; load average "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     return 0 if ok else 1
 
 
