@@ -34,11 +34,11 @@ def entries():
 
 
 def _csv_ids():
-    """Ids of the shared targets file, then of the project's own (not in the shared one)."""
+    """Ids of the shared targets file, then of the project's own."""
     ids = []
     for path in (scorecard.find_targets(), scorecard.PROJECT_TARGETS):
         with open(path, newline="", encoding="utf-8") as fh:
-            ids += [row["id"] for row in csv.DictReader(fh) if row["id"] not in ids]
+            ids += [row["id"] for row in csv.DictReader(fh)]
     return ids
 
 
@@ -416,8 +416,8 @@ def test_find_targets_missing(tmp_path, monkeypatch):
     monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
     with pytest.raises(FileNotFoundError, match="--targets"):
         scorecard.find_targets(packaged=False)
-    # Outside the repository the package's own table (every shared row) is used.
-    assert scorecard.find_targets() == scorecard.PROJECT_TARGETS
+    # Outside the repository the package's copy of the shared table is used.
+    assert scorecard.find_targets() == scorecard.PACKAGED_SHARED_TARGETS
 
 
 def _rows(path):
@@ -426,15 +426,15 @@ def _rows(path):
 
 
 def test_packaged_targets_hold_every_shared_row():
-    """The packaged table agrees with the shared one row for row (scripts/sync-targets)."""
+    """The package's copy agrees with the shared table row for row (scripts/sync-targets)."""
     shared_path = scorecard.find_targets(packaged=False)
-    shared, packaged = _rows(shared_path), _rows(scorecard.PROJECT_TARGETS)
-    assert packaged[:len(shared)] == shared, (
-        "src/runimpact/book/targets.csv is out of date with the shared targets table: "
-        "run scripts/sync-targets")
-    shared_ids = {r["id"] for r in shared}
-    own = packaged[len(shared):]
-    assert own and not {r["id"] for r in own} & shared_ids
+    assert shared_path != scorecard.PACKAGED_SHARED_TARGETS
+    shared, packaged = _rows(shared_path), _rows(scorecard.PACKAGED_SHARED_TARGETS)
+    assert packaged == shared, (
+        "src/runimpact/book/reproduction-targets.csv is out of date with the shared targets "
+        "table: run scripts/sync-targets")
+    own = _rows(scorecard.PROJECT_TARGETS)
+    assert own and not {r["id"] for r in own} & {r["id"] for r in shared}
     # The package's setuptools data include it.
     pyproject = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text(encoding="utf-8")
     assert '"book/*.csv"' in pyproject
@@ -462,14 +462,11 @@ def test_project_targets(tmp_path):
     # A project target is read like a shared one (one source for its published value).
     assert len(scorecard.published("akyy12.table1.totals")) == 9
     assert scorecard.planned_chapter(scorecard.target("akyy12.table1.totals")) == "pin-linked"
-    # A row of the shared file comes from the shared file, never from the packaged copy.
+    # Ids are unique across the two files.
     head = ",".join(scorecard.TARGET_COLUMNS)
     dup = tmp_path / "own.csv"
     dup.write_text(f"{head}\n{shared[0].id},s,w,q,1,N,number,\n", encoding="utf-8")
-    assert scorecard.load_targets(project=dup) == shared
-    dup.write_text(f"{head}\nproj.y,s,w,q,1,N,number,\nproj.y,s,w,q,2,N,number,\n",
-                   encoding="utf-8")
-    with pytest.raises(ValueError, match="repeated"):
+    with pytest.raises(ValueError, match="already in"):
         scorecard.load_targets(project=dup)
     extra = tmp_path / "extra.csv"
     extra.write_text(f"{head}\nproj.x,s,w,q,1,N,number,\n", encoding="utf-8")

@@ -3,16 +3,17 @@
 The targets file (``reproduction-targets.csv``, columns ``id, source, where,
 quantity, published, unit, kind, note``) lists every number, range and claim
 of the reproduced studies.  It is shared, read-only material beside the
-repository.  The package ships its own table, ``runimpact/book/targets.csv``
-(:data:`PROJECT_TARGETS`, same columns): every row of the shared table, as
-published there, followed by the targets the project adds itself (published
-numbers the shared table does not list).  So the scorecard and the chapters
-run outside the repository, after ``pip install`` of the package.  Where the
-shared table is found (:func:`find_targets`), it is the source of its rows
-and the packaged table adds only its own rows; ``tests/test_scorecard.py``
-checks that the packaged copy of the shared rows agrees with the shared
-table row for row (``scripts/sync-targets`` copies them).  Within each file
-an id appears once, so every published number has one source.  Study functions, decorated with
+repository.  Targets the project adds itself (published numbers the shared
+table does not list) live in the package's own targets file,
+``runimpact/book/targets.csv`` (:data:`PROJECT_TARGETS`), with the same
+columns; :func:`load_targets` reads both, shared rows first, and an id may
+appear only once across the two, so every published number still has one
+source.  So that the scorecard and the chapters also run outside the
+repository (after ``pip install`` of the package, with no ``../shared``), the
+package ships a copy of the shared table, ``runimpact/book/reproduction-targets.csv``
+(:data:`PACKAGED_SHARED_TARGETS`), which :func:`find_targets` falls back on;
+``tests/test_scorecard.py`` checks that it agrees with the shared table row
+for row (``scripts/sync-targets`` copies it).  Study functions, decorated with
 :func:`reproduces`, compute the library's value of one or more targets;
 :func:`compute` runs them **when the scorecard is made** (nothing reproduced
 is stored) and returns one :class:`Entry` per target.
@@ -127,6 +128,8 @@ TARGETS_ENV = "RUNIMPACT_TARGETS"
 TARGET_COLUMNS = ("id", "source", "where", "quantity", "published", "unit", "kind", "note")
 #: The project's own targets file (same columns), read with the shared one.
 PROJECT_TARGETS = Path(__file__).resolve().with_name("targets.csv")
+#: The package's copy of the shared targets file, used where that is not found.
+PACKAGED_SHARED_TARGETS = Path(__file__).resolve().with_name(TARGETS_FILENAME)
 #: Kinds of target.
 KINDS = ("number", "range", "claim", "curve")
 
@@ -165,15 +168,15 @@ def find_targets(path: str | os.PathLike | None = None, *, packaged: bool = True
     ``RUNIMPACT_TARGETS``; else ``../shared/reproduction-targets.csv``
     relative to the current directory or any of its parents; else the same
     relative to the repository root of this package or any of its parents;
-    else (``packaged=True``) the package's own table,
-    :data:`PROJECT_TARGETS`, which holds every shared row.
+    else (``packaged=True``) the package's copy of the shared table,
+    :data:`PACKAGED_SHARED_TARGETS`.
 
     Parameters
     ----------
     path : str or path-like, optional
         Explicit location of the targets file.
     packaged : bool, optional
-        Fall back on the packaged table when no shared file is found
+        Fall back on the package's copy when no shared file is found
         (default ``True``); ``False`` raises instead.
 
     Returns
@@ -196,8 +199,8 @@ def find_targets(path: str | os.PathLike | None = None, *, packaged: bool = True
     found, searched = find_shared(TARGETS_FILENAME)
     if found is not None:
         return found
-    if packaged and PROJECT_TARGETS.is_file():
-        return PROJECT_TARGETS
+    if packaged and PACKAGED_SHARED_TARGETS.is_file():
+        return PACKAGED_SHARED_TARGETS
     raise FileNotFoundError(
         f"no targets file {TARGETS_FILENAME!r}: pass a path (--targets PATH), set "
         f"{TARGETS_ENV}, or place it in ../shared/ of the working directory or of the "
@@ -239,11 +242,9 @@ def load_targets(path: str | os.PathLike | None = None, *,
     path : str or path-like, optional
         Location of the (shared) targets file.
     project : bool or path-like, optional
-        Also read the package's own targets file, :data:`PROJECT_TARGETS`
-        (default ``True``), and add its rows whose ids the shared file does
-        not have (the project's targets; its copies of the shared rows are
-        not read again); a path reads that file instead; ``False`` reads the
-        shared file alone.
+        Also read the project's own targets file, :data:`PROJECT_TARGETS`
+        (default ``True``); a path reads that file instead; ``False`` reads
+        the shared file alone.
 
     Returns
     -------
@@ -263,12 +264,10 @@ def load_targets(path: str | os.PathLike | None = None, *,
         own = PROJECT_TARGETS if project is True else Path(project)
         if not own.is_file():
             raise FileNotFoundError(f"project targets file does not exist: {own}")
-        if own.resolve() != files[0].resolve():
-            files.append(own)
+        files.append(own)
     rows = []
     seen: dict[str, Path] = {}
     for p in files:
-        first = p is files[0]
         with open(p, newline="", encoding="utf-8") as fh:
             reader = csv.DictReader(fh)
             missing = [c for c in TARGET_COLUMNS if c not in (reader.fieldnames or [])]
@@ -279,9 +278,8 @@ def load_targets(path: str | os.PathLike | None = None, *,
                 if not t.id:
                     raise ValueError(f"targets file {p}, line {line}: empty id")
                 if t.id in seen:
-                    if seen[t.id] != p and not first:
-                        continue            # the packaged copy of a row of the shared file
-                    raise ValueError(f"targets file {p}, line {line}: id {t.id!r} repeated")
+                    where = "" if seen[t.id] == p else f" (already in {seen[t.id]})"
+                    raise ValueError(f"targets file {p}, line {line}: id {t.id!r} repeated{where}")
                 if t.kind not in KINDS:
                     raise ValueError(f"targets file {p}, line {line}: kind {t.kind!r} of {t.id!r} "
                                      f"is not one of {KINDS}")
