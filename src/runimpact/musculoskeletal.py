@@ -1,0 +1,690 @@
+"""A planar musculoskeletal running model after Miller & Hamill (2009), on :mod:`runimpact.planar`.
+
+Miller RH, Hamill J (2009) Computer simulation of the effects of shoe
+cushioning on internal and external loading during running impacts.
+*Comput Methods Biomech Biomed Engin* 12(4):481--490.
+
+What is modelled
+----------------
+- **Segments** (:func:`running_model`): a head--arms--trunk segment (HAT,
+  the root, its frame origin at the hip joint, free in ``x``, ``z`` and
+  ``angle``), and the stance leg's thigh, shank ("calf") and foot on free
+  hip, knee and ankle hinges.  de Leva (1996) inertias
+  (:mod:`runimpact.anthropometry`) scaled to the subject's body mass and
+  stature.
+- **Wobbling masses** in the HAT, thigh and calf: 50, 66 and 46 % of the
+  segment's mass (:data:`runimpact.wobbling.MH09_WOBBLING_FRACTIONS`) on
+  Miller & Hamill's two linear spring--dampers along and across the segment
+  (:class:`runimpact.planar.LinearCoupling`), with k and c of the thigh and
+  calf from the paper's damped frequencies and damping rates
+  (:func:`runimpact.wobbling.identify`, closed form, sigma read in 1/s).
+  The wobbling mass and the rigid part share the segment's centre of mass
+  and split its moment of inertia by mass, so that the rigid model of the
+  same body (:meth:`runimpact.planar.PlanarModel.rigid`) is de Leva's.
+- **Muscles**: the stance leg's eight Hill muscles of
+  :mod:`runimpact.muscles` (iliopsoas, rectus femoris, glutei, hamstrings,
+  vasti, gastrocnemius, soleus, tibialis anterior) with two states each,
+  the active state ``A`` and the contractile length ``L_CC``; the force
+  ``F_m`` is the series elastic element's at ``L_SEC = L_m(q) - L_CC``,
+  with ``L_m`` the muscle's polynomial path
+  (:func:`runimpact.muscles.path_polynomial`, fitted to gait10dof18musc's
+  paths scaled to the subject's shank), and enters the equations of motion
+  as joint torques ``tau_j = sum_m F_m r_mj(q)``, ``r = -dL_m/dq``.
+  Excitations are Miller & Hamill's piecewise linear functions of time of
+  nine (``n_nodes``) nodal values evenly spaced over ``[0, t_excitation]``
+  (held at the last node afterwards).
+- **Contact**: heel, MTP and toe points of the foot, each with an
+  Anderson--Pandy vertical law
+  (:class:`runimpact.contact.AndersonPandyContact`) and smooth Coulomb
+  friction (:class:`runimpact.planar.CoulombFriction`).
+- **Tibial load** (the paper's M113--115): "90 % of the difference between
+  the resultant ankle joint force and the vector sum of ankle muscle
+  forces", in the calf frame.  With ``R`` the force the shank exerts on the
+  foot (planar's ``joint.ankle`` force: everything the shank transmits, as
+  the muscles enter as torques) and ``F_i`` the ankle-crossing muscles'
+  forces on the foot (pointing proximally), the force on the distal tibia
+  is ``T = 0.9 (sum_i F_i - R)``; its component along the calf's axis
+  (frame ``z``, proximal) is the **compression** and across it (frame
+  ``x``, anterior) the **shear** [N] (outputs ``tibia.compression``,
+  ``tibia.shear``).
+
+The equations
+-------------
+The skeleton, wobbling masses and contacts are declared as a
+:class:`runimpact.planar.PlanarModel` and its Kane equations derived by
+:meth:`~runimpact.planar.PlanarModel.derive`; each free joint carries a
+:class:`~runimpact.planar.RotationalSpringDamper` whose torque symbol is
+extended here by the muscle torque.  The muscles' states are added to the
+derived system as extra first-order states (``dA/dt`` of B5, ``dL_CC/dt``
+of :func:`runimpact.muscles.contraction_velocity`, written here once more
+in SymPy from :data:`runimpact.muscles.LAWS` with the same stated
+numerical additions), the muscle forces as element forces computed before
+the joint torques, and the whole system is compiled by
+:func:`runimpact.codegen.compile_mass_matrix_system` (the planar layer
+carries no muscle states itself).
+
+Left out, stated
+----------------
+- The swing leg: Miller & Hamill's model has both legs (9 segments); here
+  the swing leg is lumped into the rigid HAT as a straight leg hanging from
+  the hip (the "rest of body" of Gerritsen et al. 1995 and Wright et al.
+  1998, which Miller & Hamill found worse for trunk kinematics).
+- The toes segment and MTP joint: the foot is one rigid segment whose MTP
+  and toe points carry the contact elements.
+- Passive joint moments (Silder et al. 2007; Yamaguchi 2001): a linear
+  spring--damper per joint, zero by default (parameters ``k_<joint>``,
+  ``c_<joint>``, ``angle0_<joint>``).
+- Muscle parameters: gait10dof18musc's with the fallbacks of
+  :mod:`runimpact.muscles`, not the subjects' dynamometry.
+- The HAT wobbling k and c were controls of the paper's optimisation; the
+  default here is the thigh's identification (a labelled fallback).
+- The contact elements' constants are not printed; the defaults
+  (:data:`CONTACT_DEFAULTS`) give the heel element a force--deformation
+  secant slope of 214 kN/m over 10 mm (the paper's "normal" shoe) and are
+  otherwise illustrative.
+- Ankle muscle forces act along the calf's axis in the tibial-load output
+  (their lines of action in the OpenSim model are within a few degrees of
+  it); the torques use the full moment arms.
+
+Units: SI throughout (m, kg, s, N, N m, rad).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+import sympy as sm
+
+from . import anthropometry, codegen, muscles as mus, planar as pl, wobbling as wob
+from .contact import AndersonPandyContact
+from .integrate import STATUS_MESSAGES
+
+__all__ = ["CONTACT_ELEMENTS", "CONTACT_DEFAULTS", "OPENSIM_SHANK_LENGTH", "TIBIAL_FRACTION",
+           "JOINT_MAP", "MusculoskeletalModel", "MusculoskeletalResult", "running_model",
+           "simulate", "excitation_nodes_name"]
+
+#: The three foot contact elements (Miller & Hamill: heel, metatarsophalangeal joint, toe).
+CONTACT_ELEMENTS = ("heel", "mtp", "toe")
+#: Default contact constants: Anderson--Pandy d1 [N], d2 [1/m], c [s/m] per element, friction mu [-]
+#: and v_ref [m/s].  Heel: secant slope 214 kN/m over 10 mm with d2 = 100 1/m; MTP and toe alike
+#: (illustrative: the paper prints none).
+CONTACT_DEFAULTS: Mapping[str, float] = {
+    **{f"d1_{e}": 214e3 * 0.01 / (math.exp(1.0) - 1.0) for e in CONTACT_ELEMENTS},
+    **{f"d2_{e}": 100.0 for e in CONTACT_ELEMENTS},
+    **{f"c_{e}": 0.5 for e in CONTACT_ELEMENTS},
+    "mu": 0.8, "v_ref": 0.05,
+}
+#: Length of gait10dof18musc's tibia, knee to ankle [m]: the path scale is the subject's shank over it.
+OPENSIM_SHANK_LENGTH = 0.43
+#: Fraction of the ankle's bone-on-bone force carried by the tibia (Miller & Hamill, after Lambert 1971).
+TIBIAL_FRACTION = 0.9
+#: Planar joint -> muscle-path joint (:data:`runimpact.muscles.JOINTS`); signs agree (see muscles).
+JOINT_MAP: Mapping[str, str] = {"hip": "hip_flexion", "knee": "knee_angle", "ankle": "ankle_angle"}
+
+_MUSCLE_PARAMS = ("F_o", "L_o", "L_u", "W", "t_R", "t_F", "a_R", "b_R", "C_S", "K", "C_K")
+
+
+def excitation_nodes_name(muscle: str, k: int) -> str:
+    """Parameter name of excitation node ``k`` of a muscle, ``E_<muscle>_<k>`` [-]."""
+    return f"E_{muscle}_{k}"
+
+
+def _muscle_values(p: mus.MuscleParameters) -> dict:
+    return {"F_o": p.f_max, "L_o": p.l_opt, "L_u": p.l_slack, "W": p.width, "t_R": p.t_rise,
+            "t_F": p.t_fall, "a_R": p.a_rel, "b_R": p.b_rel, "C_S": p.plateau, "K": p.k, "C_K": p.ck}
+
+
+# ============================================================================ model
+@dataclass(frozen=True, repr=False)
+class MusculoskeletalModel:
+    """A planar skeleton with Hill muscles acting as joint torques.
+
+    Build one with :func:`running_model`.
+
+    Attributes
+    ----------
+    skeleton : runimpact.planar.PlanarModel
+        Segments, joints, wobbling masses and contacts (its parameters).
+    muscles : dict
+        Muscle name -> :class:`runimpact.muscles.Muscle` (parameters and path).
+    paths : dict
+        Muscle name -> :class:`runimpact.muscles.PathPolynomial` used in the equations.
+    n_nodes : int
+        Excitation nodes per muscle.
+    muscle_params : dict
+        Muscle-law and excitation parameter name -> value (``F_o_<m>`` [N],
+        ``L_o_<m>``, ``L_u_<m>`` [m], ``W_<m>`` [-], ``t_R_<m>``,
+        ``t_F_<m>`` [s], ``a_R_<m>`` [-], ``b_R_<m>`` [1/s], ``C_S_<m>``,
+        ``K_<m>``, ``C_K_<m>`` [-], ``E_<m>_<k>`` [-] in [0, 1],
+        ``t_excitation`` [s]).
+    """
+
+    skeleton: pl.PlanarModel
+    muscles: Mapping[str, mus.Muscle]
+    paths: Mapping[str, mus.PathPolynomial]
+    n_nodes: int
+    muscle_params: Mapping[str, float]
+    _cache: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self):
+        self._check_params(self.muscle_params)
+
+    # ---------------------------------------------------------------- parameters
+    def _check_params(self, values):
+        for m in self.muscles:
+            for k in range(self.n_nodes):
+                name = excitation_nodes_name(m, k)
+                v = values[name]
+                if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 <= v <= 1.0):
+                    raise ValueError(f"muscle {m!r}: excitation node {k} (parameter {name!r}) must be "
+                                     f"in [0, 1], got {v!r}")
+            for q in _MUSCLE_PARAMS:
+                v = values[f"{q}_{m}"]
+                if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                    raise ValueError(f"muscle {m!r}: parameter {q}_{m!r} must be > 0, got {v!r}")
+        t = values["t_excitation"]
+        if not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
+            raise ValueError(f"parameter 't_excitation' [s] must be > 0, got {t!r}")
+
+    def with_params(self, **values) -> "MusculoskeletalModel":
+        """A copy with skeleton and/or muscle parameters replaced (no new derivation)."""
+        mine = {k: v for k, v in values.items() if k in self.muscle_params}
+        rest = {k: v for k, v in values.items() if k not in self.muscle_params}
+        sk = self.skeleton.with_params(**rest) if rest else self.skeleton
+        mp = {**self.muscle_params, **mine}
+        return MusculoskeletalModel(sk, self.muscles, self.paths, self.n_nodes, mp, self._cache)
+
+    def with_excitations(self, excitations: Mapping[str, object]) -> "MusculoskeletalModel":
+        """A copy with new excitation nodes: muscle -> a number or ``n_nodes`` values in [0, 1]."""
+        vals = {}
+        for m, e in dict(excitations).items():
+            if m not in self.muscles:
+                raise ValueError(f"excitations names unknown muscle {m!r}; muscles are {list(self.muscles)}")
+            arr = np.broadcast_to(np.asarray(e, dtype=float), (self.n_nodes,))
+            for k, v in enumerate(arr):
+                vals[excitation_nodes_name(m, k)] = float(v)
+        return self.with_params(**vals)
+
+    @property
+    def ankle_muscles(self) -> tuple:
+        """Muscles that cross the ankle (their forces enter the tibial load)."""
+        return tuple(m for m, p in self.paths.items() if "ankle_angle" in p.joints)
+
+    # ---------------------------------------------------------------- equations
+    def derive(self) -> codegen.MassMatrixSystem:
+        """The skeleton's Kane equations extended by the muscles (cached).
+
+        Returns
+        -------
+        runimpact.codegen.MassMatrixSystem
+            Coordinates and speeds of the skeleton; extra states
+            ``A_<m>``, ``Lcc_<m>`` of each muscle after the skeleton's; the
+            muscle forces ``F_mus_<m>`` [N] as element forces before the
+            joint torques ``F_<joint>_torque`` [N m], which are the passive
+            torque plus ``sum_m F_m r_mj(q)``.
+        """
+        if "system" in self._cache:
+            return self._cache["system"]
+        eq = self.skeleton.derive()
+        S = eq.symbols
+        t = eq.time
+        mp = {name: sm.Symbol(name, real=True) for name in self.muscle_params}
+        jangle = {}
+        for j in self.skeleton.joints:
+            jangle[j.name] = S[f"th_{j.name}"] if j.driven else S[f"q_{j.name}"]
+        angles = {mus.ANGLE_SYMBOLS[JOINT_MAP[j]]: a for j, a in jangle.items()}
+        L = mus.SYMBOLS
+        n = self.n_nodes
+        T = mp["t_excitation"]
+        h = T / (n - 1)
+        forces, extra, outputs = [], [], {}
+        torque_add = {j: sm.Integer(0) for j in jangle}
+        a_floor = sm.Float(mus.MIN_ACTIVATION)
+        for m, path in self.paths.items():
+            P = {q: mp[f"{q}_{m}"] for q in _MUSCLE_PARAMS}
+            A = sm.Symbol(f"A_{m}", real=True)
+            Lcc = sm.Symbol(f"Lcc_{m}", real=True)
+            F = sm.Symbol(f"F_mus_{m}", real=True)
+            Lm = path.length.xreplace(angles)
+            # excitation: piecewise linear through the nodes, held after the last
+            nodes = [mp[excitation_nodes_name(m, k)] for k in range(n)]
+            pieces = [(nodes[k] + (nodes[k + 1] - nodes[k]) * (t - k * h) / h, t < (k + 1) * h)
+                      for k in range(n - 1)]
+            E = sm.Piecewise(*pieces, (nodes[-1], True))
+            base = {L["F_o"]: P["F_o"], L["L_o"]: P["L_o"], L["L_u"]: P["L_u"], L["W"]: P["W"],
+                    L["a_R"]: P["a_R"], L["b_R"]: P["b_R"], L["C_S"]: P["C_S"], L["K"]: P["K"],
+                    L["C_K"]: P["C_K"], L["t_R"]: P["t_R"], L["t_F"]: P["t_F"]}
+            f_sec = mus.LAWS["sec_force"].xreplace(base).xreplace({L["L_SEC"]: Lm - Lcc})
+            forces.append((F, f_sec))
+            # contraction velocity (muscles.contraction_velocity, in SymPy)
+            a_eff = sm.Max(A, a_floor)
+            fl = sm.Max(mus.LAWS["force_length"].xreplace(base).xreplace({L["L_CC"]: Lcc}), a_floor)
+            sub = {L["A"]: a_eff, L["F_L"]: fl, L["F_m"]: F}
+            fov = P["F_o"] * a_eff * fl
+            f1 = fov * (1 + mus.ECCENTRIC_LINEAR * (P["C_S"] - 1))
+            v_con = mus.LAWS["v_concentric"].xreplace(base).xreplace(sub)
+            v_ecc = mus.LAWS["v_eccentric"].xreplace(base).xreplace(sub)
+            S_ = mus.LAWS["S"].xreplace(base).xreplace(sub)
+            v1 = v_ecc.xreplace({F: f1})
+            slope = S_ * (P["C_S"] - 1) * fov / (P["C_S"] * fov - f1) ** 2
+            v_cc = sm.Piecewise((v_con, F <= fov), (v_ecc, F <= f1), (v1 + slope * (F - f1), True))
+            a_clamped = sm.Min(sm.Max(A, 0), 1)
+            dA = mus.LAWS["activation_rate"].xreplace(base).xreplace({L["E"]: E, L["A"]: a_clamped})
+            extra += [(A, dA), (Lcc, v_cc)]
+            for j, jn in JOINT_MAP.items():
+                r = path.moment_arms[jn]
+                if r != 0 and j in torque_add:
+                    torque_add[j] += F * r.xreplace(angles)
+            pre = f"muscle.{m}"
+            outputs |= {f"{pre}.force": F, f"{pre}.activation": A, f"{pre}.excitation": E,
+                        f"{pre}.length": Lm, f"{pre}.l_cc": Lcc, f"{pre}.v_cc": v_cc}
+        new_forces = list(forces)
+        for s, e in eq.forces:
+            name = s.name
+            if name.startswith("F_") and name.endswith("_torque") and name[2:-7] in torque_add:
+                e = e + torque_add[name[2:-7]]
+            new_forces.append((s, e))
+        for j, tau in torque_add.items():
+            outputs[f"joint.{j}.muscle_torque"] = tau
+        # tibial load in the calf frame
+        phi = eq.outputs["seg.shank.angle"]
+        e_long = (-sm.sin(phi), sm.cos(phi))
+        e_perp = (sm.cos(phi), sm.sin(phi))
+        Fm = sum((sm.Symbol(f"F_mus_{m}", real=True) for m in self.ankle_muscles), sm.Integer(0))
+        Tx = TIBIAL_FRACTION * (Fm * e_long[0] - eq.outputs["joint.ankle.fx"])
+        Tz = TIBIAL_FRACTION * (Fm * e_long[1] - eq.outputs["joint.ankle.fz"])
+        outputs["tibia.fx"], outputs["tibia.fz"] = Tx, Tz
+        outputs["tibia.compression"] = Tx * e_long[0] + Tz * e_long[1]
+        outputs["tibia.shear"] = Tx * e_perp[0] + Tz * e_perp[1]
+        sys_ = codegen.MassMatrixSystem(
+            q=eq.q, u=eq.u, udot=eq.udot, mass_matrix=eq.mass_matrix, forcing=eq.forcing,
+            forces=[(s, codegen.unevaluated(e)) for s, e in new_forces],
+            extra=list(eq.extra) + [(s, codegen.unevaluated(e)) for s, e in extra],
+            inputs=eq.inputs, params=list(eq.params) + list(mp.values()), time=t,
+            outputs={**eq.outputs, **{k: codegen.unevaluated(v) for k, v in outputs.items()}},
+            grf=eq.outputs["grf_z"])
+        self._cache["system"] = sys_
+        return sys_
+
+    def compiled(self) -> codegen.CompiledMassMatrixSystem:
+        """The compiled system (once per structure)."""
+        if "compiled" not in self._cache:
+            self._cache["compiled"] = codegen.compile_mass_matrix_system(self.derive())
+        return self._cache["compiled"]
+
+    @property
+    def state_names(self) -> list:
+        """``[q, u, extra, clock]`` names of the compiled state."""
+        sys_ = self.derive()
+        return ([s.name for s in sys_.q] + [s.name for s in sys_.u] + [s.name for s, _ in sys_.extra]
+                + ["t"])
+
+    def parameter_vector(self) -> np.ndarray:
+        """Skeleton parameters, muscle parameters, then the spline header and data."""
+        sys_ = self.derive()
+        vals = {**self.skeleton.values(), **self.muscle_params}
+        named = [float(vals[s.name]) for s in sys_.params]
+        splines = [sp for _, sp in self.skeleton.splines]
+        hdr = len(named)
+        header, data = [], []
+        offset = hdr + 2 * len(splines)
+        for sp in splines:
+            d = sp.data()
+            header += [float(offset), float(len(sp.breaks) - 1)]
+            data.append(d)
+            offset += len(d)
+        return np.ascontiguousarray(np.concatenate([np.array(named), np.array(header, dtype=float),
+                                                    *data]))
+
+    def evaluate(self, y: np.ndarray) -> tuple[dict, np.ndarray]:
+        """Outputs (name -> value) and state derivative at one state ``y``."""
+        c = self.compiled()
+        Y = np.ascontiguousarray(np.asarray(y, dtype=float)[None, :])
+        outs = np.empty((1, len(c.output_names)))
+        dy = np.empty_like(Y)
+        c.evaluate(Y, self.parameter_vector(), outs, dy)
+        return dict(zip(c.output_names, outs[0])), dy[0]
+
+    def initial_state(self, q0: Mapping[str, float] | None = None, u0: Mapping[str, float] | None = None,
+                      com_velocity: tuple | None = None, touchdown: bool = False,
+                      activation0: Mapping[str, float] | None = None,
+                      cc_start: str = "slack") -> np.ndarray:
+        """State at t = 0: skeleton from ``q0``, ``u0``; muscles as the paper starts them.
+
+        Parameters
+        ----------
+        q0, u0 : mapping, optional
+            Coordinate name -> value [m, rad] and rate [m/s, rad/s]
+            (:attr:`runimpact.planar.PlanarModel.coordinate_names`).
+        com_velocity : (float, float), optional
+            Whole-body COM velocity at t = 0 [m/s], set through the base's rates.
+        touchdown : bool
+            Shift the base so that the lowest contact point is on the ground.
+        activation0 : mapping, optional
+            Muscle -> initial active state [-] in [0, 1] (default: its
+            excitation at t = 0).
+        cc_start : {"slack", "isometric"}
+            Initial CC length.  ``"slack"`` (the paper's): ``L_m(q0) - L_u``,
+            "initial muscle model series elastic lengths were set to their
+            unloaded lengths" (zero initial muscle force).  ``"isometric"``:
+            the isometric equilibrium of the muscle at its initial length and
+            active state (:func:`runimpact.muscles.isometric_equilibrium`; a
+            pre-activated muscle already pulling at touchdown).
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        sk = self.skeleton
+        names = sk.coordinate_names
+        n = len(names)
+        q0, u0 = dict(q0 or {}), dict(u0 or {})
+        for label, d in (("q0", q0), ("u0", u0)):
+            unknown = sorted(set(d) - set(names))
+            if unknown:
+                raise ValueError(f"parameter {label!r} names unknown coordinate(s) {unknown}; the "
+                                 f"coordinates are {names}")
+            for k, v in d.items():
+                if not math.isfinite(float(v)):
+                    raise ValueError(f"{label}[{k!r}] must be finite, got {v!r}")
+        act = dict(activation0 or {})
+        unknown = sorted(set(act) - set(self.muscles))
+        if unknown:
+            raise ValueError(f"parameter 'activation0' names unknown muscle(s) {unknown}")
+        for m, a in act.items():
+            if not (math.isfinite(float(a)) and 0.0 <= float(a) <= 1.0):
+                raise ValueError(f"muscle {m!r}: parameter 'activation0' must be in [0, 1], got {a!r}")
+        if cc_start not in ("slack", "isometric"):
+            raise ValueError(f"parameter 'cc_start' must be 'slack' or 'isometric', got {cc_start!r}")
+        if (touchdown or com_velocity is not None) and sk.base.fixed:
+            raise ValueError("parameters 'com_velocity' and 'touchdown' need a free base")
+        c = self.compiled()
+        y = np.zeros(c.n_state)
+        y[:n] = [float(q0.get(k, 0.0)) for k in names]
+        y[n:2 * n] = [float(u0.get(k, 0.0)) for k in names]
+        idx = {s: i for i, s in enumerate(self.state_names)}
+        for m in self.muscles:
+            y[idx[f"A_{m}"]] = float(act.get(m, self.muscle_params[excitation_nodes_name(m, 0)]))
+        if touchdown:
+            out, _ = self.evaluate(y)
+            zmin = min(out[f"contact.{cp.name}.z"] for cp in sk.contacts)
+            y[names.index("z")] -= zmin
+        if com_velocity is not None:
+            out, _ = self.evaluate(y)
+            y[n + names.index("x")] += float(com_velocity[0]) - out["com.vx"]
+            y[n + names.index("z")] += float(com_velocity[1]) - out["com.vz"]
+        out, _ = self.evaluate(y)
+        for m in self.muscles:
+            l_mt = out[f"muscle.{m}.length"]
+            a = y[idx[f"A_{m}"]]
+            if cc_start == "isometric" and a > 0:
+                mp = self.muscle_params
+                prm = mus.MuscleParameters(m, mp[f"F_o_{m}"], mp[f"L_o_{m}"], mp[f"L_u_{m}"],
+                                           width=mp[f"W_{m}"], plateau=mp[f"C_S_{m}"], k=mp[f"K_{m}"],
+                                           ck=mp[f"C_K_{m}"])
+                y[idx[f"Lcc_{m}"]] = mus.isometric_equilibrium(prm, l_mt, a)[0]
+            else:
+                y[idx[f"Lcc_{m}"]] = l_mt - self.muscle_params[f"L_u_{m}"]
+        return y
+
+    def __repr__(self):
+        return (f"<MusculoskeletalModel {self.skeleton.name!r}: {len(self.skeleton.segments)} segments, "
+                f"{len(self.muscles)} muscles, {len(self.skeleton.contacts)} contact points>")
+
+
+# ========================================================================= builder
+def _wobbling_split(name, seg: pl.Segment, fraction, coupling) -> tuple[pl.Segment, pl.WobblingMass]:
+    m_w = fraction * seg.mass
+    rigid = dataclasses.replace(seg, mass=seg.mass - m_w, inertia=seg.inertia * (1 - fraction))
+    w = pl.WobblingMass(name, seg.name, m_w, seg.inertia * fraction, seg.com, coupling)
+    return rigid, w
+
+
+def running_model(body_mass: float, stature: float, sex: str = "male", *, n_nodes: int = 9,
+                  t_excitation: float = 0.25, excitations: Mapping[str, object] | None = None,
+                  params: Mapping[str, float] | None = None, hat_vibration: Mapping[str, tuple] | None = None,
+                  locked: Mapping[str, float] | None = None, muscle_names=mus.MUSCLES,
+                  name: str = "mh09-stance-leg") -> MusculoskeletalModel:
+    """Miller & Hamill's planar running model, stance leg and HAT (see the module docstring).
+
+    Parameters
+    ----------
+    body_mass : float
+        Subject's mass [kg], > 0.
+    stature : float
+        Subject's stature [m], > 0 (scales de Leva's segment lengths).
+    sex : {"male", "female"}
+        de Leva's table.
+    n_nodes : int
+        Excitation nodes per muscle, >= 2 (the paper: 9).
+    t_excitation : float
+        Time spanned by the nodes [s], > 0 (the stance duration).
+    excitations : mapping, optional
+        Muscle -> excitation (a number or ``n_nodes`` values) [-] in [0, 1]; default 0.
+    params : mapping, optional
+        Overrides of the contact (:data:`CONTACT_DEFAULTS`), wobbling
+        (``k_long_<seg>``, ``c_long_<seg>``, ``k_perp_<seg>``,
+        ``c_perp_<seg>`` for ``hat``, ``thigh``, ``shank``) and joint
+        (``k_<joint>`` [N m/rad], ``c_<joint>`` [N m s/rad],
+        ``angle0_<joint>`` [rad]) parameters.
+    hat_vibration : mapping, optional
+        ``{"long": (f_dn [Hz], sigma [1/s]), "perp": (...)}`` of the HAT
+        wobbling mass (default: the thigh's, a fallback).
+    locked : mapping, optional
+        Joint -> fixed angle [rad]: that joint is driven at a constant angle
+        (its muscle torque then moves nothing: a check of the reduction).
+    muscle_names : sequence of str
+        Which of the eight muscles to include.
+
+    Returns
+    -------
+    MusculoskeletalModel
+    """
+    for label, v in (("body_mass", body_mass), ("stature", stature), ("t_excitation", t_excitation)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"parameter {label!r} must be a positive number, got {v!r}")
+    if sex not in ("male", "female"):
+        raise ValueError(f"parameter 'sex' must be 'male' or 'female', got {sex!r}")
+    if not isinstance(n_nodes, int) or isinstance(n_nodes, bool) or n_nodes < 2:
+        raise ValueError(f"parameter 'n_nodes' must be an integer >= 2, got {n_nodes!r}")
+    muscle_names = tuple(muscle_names)
+    for m in muscle_names:
+        if m not in mus.MUSCLES:
+            raise ValueError(f"unknown muscle {m!r}; the muscles are {list(mus.MUSCLES)}")
+    locked = dict(locked or {})
+    for j in locked:
+        if j not in JOINT_MAP:
+            raise ValueError(f"parameter 'locked' names unknown joint {j!r}; joints are {list(JOINT_MAP)}")
+    # ---- segments (de Leva, scaled by stature)
+    A = anthropometry
+    Lg = {s: A.mean_length(s, sex, stature) for s in ("head", "trunk", "upper_arm", "forearm", "hand",
+                                                      "thigh", "shank", "foot")}
+    P = {s: A.segment_parameters(s, body_mass, Lg[s], sex) for s in Lg}
+    # HAT measured from the vertex downwards; arms hang from the shoulder (at the cervicale);
+    # the swing leg hangs straight from the hip (at the mid-hip landmark).
+    hd = P["head"].length
+    hip = hd + P["trunk"].length
+    arms = []
+    for _ in range(2):
+        arms += [(P["upper_arm"], hd), (P["forearm"], hd + P["upper_arm"].length),
+                 (P["hand"], hd + P["upper_arm"].length + P["forearm"].length)]
+    hat_only = A.combine([(P["head"], 0.0), (P["trunk"], hd), *arms])
+    swing = [(P["thigh"], hip), (P["shank"], hip + P["thigh"].length),
+             (P["foot"], hip + P["thigh"].length + P["shank"].length)]
+    rest = A.combine([(P["head"], 0.0), (P["trunk"], hd), *arms, *swing])
+    # HAT frame: origin at the hip, z up; rigid rest-of-body, wobbling part = 50 % of the HAT proper.
+    hat = pl.Segment("hat", rest.mass, rest.inertia, com=(0.0, hip - rest.com))
+    thigh = pl.Segment.hanging("thigh", P["thigh"], distal="knee")
+    shank = pl.Segment.hanging("shank", P["shank"], distal="ankle")
+    Lf = P["foot"].length
+    h_ankle = 0.27 * Lf                # ankle centre above the sole [m] (about 70 mm)
+    x_heel = -0.23 * Lf                # heel behind the ankle [m]
+    foot = pl.Segment("foot", P["foot"].mass, P["foot"].inertia,
+                      com=(x_heel + P["foot"].com, -0.5 * h_ankle),
+                      points={"heel": (x_heel, -h_ankle), "mtp": (x_heel + 0.72 * Lf, -h_ankle),
+                              "toe": (x_heel + Lf, -h_ankle)})
+    # ---- wobbling masses
+    frac = wob.MH09_WOBBLING_FRACTIONS
+    values = dict(CONTACT_DEFAULTS)
+    vib = {"thigh": wob.MH09_VIBRATION["thigh"], "shank": wob.MH09_VIBRATION["calf"],
+           "hat": dict(hat_vibration or wob.MH09_VIBRATION["thigh"])}
+    segs = {}
+    wobs = []
+    m_hat_proper = hat_only.mass
+    for seg, f in ((hat, frac["hat"] * m_hat_proper / hat.mass), (thigh, frac["thigh"]),
+                   (shank, frac["calf"])):
+        cp = pl.LinearCoupling(f"k_long_{seg.name}", f"c_long_{seg.name}", f"k_perp_{seg.name}",
+                               f"c_perp_{seg.name}")
+        rigid, w = _wobbling_split(f"{seg.name}_wob", seg, f, cp)
+        segs[seg.name] = rigid
+        wobs.append(w)
+        for d in ("long", "perp"):
+            if d not in vib[seg.name]:
+                raise ValueError(f"parameter 'hat_vibration' needs a {d!r} entry (f_dn [Hz], sigma [1/s])")
+            f_dn, sigma = vib[seg.name][d]
+            ident = wob.identify(w.mass, f_dn, sigma)
+            values[f"k_{d}_{seg.name}"] = ident.k
+            values[f"c_{d}_{seg.name}"] = ident.c
+    segs["foot"] = foot
+    # ---- joints
+    joints = []
+    t_lock = max(1.0, 4 * t_excitation)
+    for jn, (parent, child, ppoint) in {"hip": ("hat", "thigh", "origin"), "knee": ("thigh", "shank", "knee"),
+                                        "ankle": ("shank", "foot", "ankle")}.items():
+        if jn in locked:
+            joints.append(pl.Joint(jn, parent, child, ppoint,
+                                   drive=pl.Spline.constant(float(locked[jn]), t_lock, name=jn)))
+        else:
+            joints.append(pl.Joint(jn, parent, child, ppoint,
+                                   torque=(pl.RotationalSpringDamper(f"k_{jn}", f"c_{jn}", f"angle0_{jn}"),)))
+            values |= {f"k_{jn}": 0.0, f"c_{jn}": 0.0, f"angle0_{jn}": 0.0}
+    contacts = [pl.ContactPoint("foot", e, AndersonPandyContact({"d1": f"d1_{e}", "d2": f"d2_{e}",
+                                                                 "c": f"c_{e}"}),
+                                pl.CoulombFriction("mu", "v_ref"), name=e) for e in CONTACT_ELEMENTS]
+    user = dict(params or {})
+    unknown = sorted(set(user) - set(values))
+    if unknown:
+        raise ValueError(f"params {unknown} are not parameters of the model; they are {sorted(values)}")
+    values |= user
+    skeleton = pl.PlanarModel(name, list(segs.values()), joints, pl.Base("hat"), wobbling=wobs,
+                              contacts=contacts, params=values,
+                              title="Planar musculoskeletal running model (stance leg and HAT)",
+                              citation="Miller & Hamill 2009")
+    # ---- muscles
+    scale = P["shank"].length / OPENSIM_SHANK_LENGTH
+    legs = mus.leg_muscles(scale=scale)
+    chosen = {m: legs[m] for m in muscle_names}
+    paths = {m: mus.path_polynomial(m, scale=scale) for m in muscle_names}
+    mp = {"t_excitation": float(t_excitation)}
+    for m, muscle in chosen.items():
+        for q, v in _muscle_values(muscle.params).items():
+            mp[f"{q}_{m}"] = float(v)
+        for k in range(n_nodes):
+            mp[excitation_nodes_name(m, k)] = 0.0
+    model = MusculoskeletalModel(skeleton, chosen, paths, n_nodes, mp)
+    if excitations:
+        model = model.with_excitations(excitations)
+    return model
+
+
+# ====================================================================== simulation
+@dataclass
+class MusculoskeletalResult:
+    """A simulation of a :class:`MusculoskeletalModel`.
+
+    Attributes
+    ----------
+    planar : runimpact.planar.PlanarResult
+        The skeleton's histories (GRF, contacts, segments, joints, wobbling).
+    t : ndarray
+        Times [s].
+    muscle_force, activation, excitation, l_cc : dict
+        Muscle -> history [N], [-], [-], [m].
+    tibial_compression, tibial_shear : ndarray
+        Tibial load in the calf frame [N] (compression proximal, shear anterior positive).
+    outputs : dict
+        Every output by name.
+    """
+
+    planar: pl.PlanarResult
+    t: np.ndarray
+    muscle_force: dict
+    activation: dict
+    excitation: dict
+    l_cc: dict
+    tibial_compression: np.ndarray
+    tibial_shear: np.ndarray
+    outputs: dict
+
+    @property
+    def grf_z(self):
+        return self.planar.grf_z
+
+    @property
+    def grf_x(self):
+        return self.planar.grf_x
+
+
+def simulate(model: MusculoskeletalModel, t_end: float, *, q0=None, u0=None, com_velocity=None,
+             touchdown: bool = False, activation0=None, cc_start: str = "slack", dt: float = 1e-4, rtol: float = 1e-7,
+             atol: float = 1e-9, h_max: float = 1e-3, max_steps: int = 2_000_000) -> MusculoskeletalResult:
+    """Simulate a musculoskeletal model from t = 0 (compiled Dormand--Prince, as :func:`runimpact.planar.simulate`).
+
+    Parameters
+    ----------
+    model : MusculoskeletalModel
+    t_end : float
+        End time [s], > 0.
+    q0, u0, com_velocity, touchdown, activation0, cc_start
+        Initial state (:meth:`MusculoskeletalModel.initial_state`).
+    dt : float
+        Output interval [s].
+    rtol, atol, h_max, max_steps
+        Integrator settings (``h_max`` [s]).
+
+    Returns
+    -------
+    MusculoskeletalResult
+
+    Raises
+    ------
+    runimpact.planar.PlanarSimulationError
+        If the integrator fails or an output is not finite.
+    """
+    for label, v in (("t_end", t_end), ("dt", dt), ("rtol", rtol), ("atol", atol), ("h_max", h_max)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"parameter {label!r} must be > 0, got {v!r}")
+    if dt > t_end:
+        raise ValueError(f"dt ({dt} s) must not exceed t_end ({t_end} s)")
+    model.skeleton._check_time(float(t_end))
+    c = model.compiled()
+    p = model.parameter_vector()
+    y0 = model.initial_state(q0, u0, com_velocity, touchdown, activation0, cc_start)
+    res = c.run(y0, p, float(t_end), float(dt), float(rtol), float(atol), float(h_max), int(max_steps), False)
+    t, y, status, nfev = res[0], res[1], int(res[2]), int(res[3])
+    name = model.skeleton.name
+    if status < 0:
+        raise pl.PlanarSimulationError(f"simulation of {name!r} failed at t = {t[-1]:.6g} s: "
+                                       f"{STATUS_MESSAGES.get(status, status)}", status=status,
+                                       t_reached=float(t[-1]))
+    outs = np.empty((len(t), len(c.output_names)))
+    dy = np.empty_like(y)
+    c.evaluate(np.ascontiguousarray(y), p, outs, dy)
+    bad = ~np.all(np.isfinite(outs), axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise pl.PlanarSimulationError(f"simulation of {name!r}: the outputs are not finite at "
+                                       f"t = {t[i]:.6g} s", status=-3, t_reached=float(t[i]))
+    result = pl._result(model.skeleton, c, t, y, outs, status, nfev)
+    O = result.outputs
+    ms = list(model.muscles)
+    return MusculoskeletalResult(
+        planar=result, t=t, muscle_force={m: O[f"muscle.{m}.force"] for m in ms},
+        activation={m: O[f"muscle.{m}.activation"] for m in ms},
+        excitation={m: O[f"muscle.{m}.excitation"] for m in ms},
+        l_cc={m: O[f"muscle.{m}.l_cc"] for m in ms},
+        tibial_compression=O["tibia.compression"], tibial_shear=O["tibia.shear"], outputs=O)
