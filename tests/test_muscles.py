@@ -328,3 +328,56 @@ def test_polynomial_bad_inputs_are_named():
         mu.path_polynomial("soleus", ranges={"ankle_angle": (0.5, -0.5)})
     with pytest.raises(ValueError, match="forces lacks"):
         mu.joint_torque_expressions({"soleus": mu.path_polynomial("soleus")}, forces={})
+
+
+# ---------------------------------------------------------------------------
+# bad inputs found by a hostile reading: each refused, naming the parameter
+# ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: mu.time_constants([0.2, 0.3]), r"ft \(fast-twitch fraction\) must be a single number"),
+    (lambda: mu.activation_step(0.1, [0.5, 0.6], 0.0, 0.01, 0.02), "excitation must be a single number"),
+    (lambda: mu.force_velocity(0.1, 1.0, 1.0, fl=[0.5, 0.6]), r"fl \(force-length factor\) must be a single"),
+    (lambda: mu.sec_force(100.0, 1.0, 1.0), r"l_sec \[m\] .* force overflows"),
+])
+def test_scalar_parameters_and_overflow_are_refused(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+L_MT = P.l_opt + P.l_slack
+
+
+@pytest.mark.parametrize("state, l_mt, match", [
+    ((float("nan"), P.l_opt), L_MT, "state A .* must be finite"),
+    ((0.5, float("nan")), L_MT, r"state L_CC \[m\] must be finite"),
+    ((1.5, P.l_opt), L_MT, "state A .* must be <= 1"),
+    ((0.5, -0.01), L_MT, r"state L_CC \[m\] must be >= 0"),
+    ((0.5, P.l_opt, 3.0), L_MT, r"state must be \(A, L_CC\), two numbers"),
+    ((0.5,), L_MT, r"state must be \(A, L_CC\), two numbers"),
+    ((0.5, P.l_opt), float("nan"), r"l_mt \[m\] must be positive"),
+    ((0.5, P.l_opt), -1.0, r"l_mt \[m\] must be positive"),
+])
+def test_muscle_derivatives_refuses_bad_states(state, l_mt, match):
+    with pytest.raises(ValueError, match=f"muscle 'soleus': {match}"):
+        mu.muscle_derivatives(P, state, 0.5, l_mt)
+
+
+def test_muscle_derivatives_accepts_an_integrators_overshoot():
+    """An active state a rounding error above 1 is clamped, not refused."""
+    da, _v, _f = mu.muscle_derivatives(P, (1.0 + 1e-9, P.l_opt), 1.0, L_MT)
+    assert da == 0.0
+
+
+@pytest.mark.parametrize("args, match", [
+    ((float("nan"), 0.5, P.l_opt), r"f_m \[N\] must be finite"),
+    ((-1.0, 0.5, P.l_opt), r"f_m \[N\] must be >= 0"),
+    ((100.0, float("nan"), P.l_opt), "activation must be finite"),
+    ((100.0, 2.0, P.l_opt), "activation must be <= 1"),
+    ((100.0, 0.5, -1.0), r"l_cc \[m\] must be >= 0"),
+])
+def test_contraction_velocity_refuses_bad_values(args, match):
+    with pytest.raises(ValueError, match=f"muscle 'soleus': {match}"):
+        mu.contraction_velocity(P, *args)
+    with pytest.raises(TypeError, match="p must be a MuscleParameters"):
+        mu.contraction_velocity(None, *args)

@@ -281,3 +281,66 @@ def test_undefined_force_costs_are_refused():
         act.tune(HARD, "J_f")
     t = act.tune({"b": 1.29, "d": 0.76}, "J_v1")
     assert t.after["lam"] == pytest.approx(act.default["lam"], rel=1e-3)
+
+
+# ---------------------------------------------------------------------------
+# bad inputs found by a hostile reading: each refused, naming the parameter
+# ---------------------------------------------------------------------------
+
+def _quadratic(X):
+    return np.sum((np.asarray(X) - 0.3) ** 2, axis=1)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"target": float("nan")}, "target must be a number"),
+    ({"target": True}, "target must be a number"),
+    ({"target": "0"}, "target must be a number"),
+    ({"names": "ab"}, "names must be a sequence"),
+    ({"x0": [True, False]}, "x0 must be an array of numbers, not of booleans"),
+])
+def test_compass_search_refuses_disguised_inputs(kwargs, match):
+    args = {"x0": [0.5, 0.5], **kwargs}
+    x0 = args.pop("x0")
+    with pytest.raises(ValueError, match=match):
+        tu.compass_search(_quadratic, x0, [0.0, 0.0], [1.0, 1.0], **args)
+
+
+def test_compass_search_refuses_an_objective_returning_text():
+    with pytest.raises(ValueError, match="fun must return numbers"):
+        tu.compass_search(lambda X: ["a"] * len(X), [0.5, 0.5], [0.0, 0.0], [1.0, 1.0])
+
+
+def test_cost_refuses_bad_features_and_references():
+    f = tu.Features(*[np.ones(1)] * 5, reason=[""])
+    with pytest.raises(TypeError, match="feats must be a Features"):
+        tu.cost("J_f", None, {"p1": 1.0, "p2": 1.0})
+    with pytest.raises(ValueError, match="reference p1 must be a number"):
+        tu.cost("J_f", f, {"p1": "a", "p2": 1.0})
+    with pytest.raises(ValueError, match="reference lam must be a number"):
+        tu.defined("J_v1", {"lam": True})
+    assert not tu.defined("J_f", {"p1": float("nan"), "p2": 1.0})
+
+
+def test_active_model_refuses_bad_settings_at_construction(active):
+    base = active.base
+    for kwargs, match in [({"step": 0.0}, "step must be positive"),
+                          ({"step": float("nan")}, "step must be positive"),
+                          ({"min_step": 1.0}, "min_step .* must not exceed step"),
+                          ({"max_evaluations": -1}, "max_evaluations must be a positive integer"),
+                          ({"shoe": "bd"}, "shoe must be a sequence of parameter names"),
+                          ({"bounds": {"k2": (True, 1e5), "c2": (50.0, 5e3)}}, r"bounds\['k2'\] must be a pair")]:
+        with pytest.raises(ValueError, match=match):
+            tu.ActiveModel(base, **kwargs)
+
+
+def test_tune_and_level_curve_refuse_bad_values(active):
+    with pytest.raises(ValueError, match="start: k2 must be a finite number"):
+        active.tune({"b": 1.4}, "J_v1", start={"k2": float("nan")})
+    with pytest.raises(ValueError, match="start: k2 must be a finite number"):
+        active.tune({"b": 1.4}, "J_v1", start={"k2": True})
+    with pytest.raises(ValueError, match="target must be a number"):
+        active.tune({"b": 1.4}, "J_v1", target=float("nan"))
+    with pytest.raises(ValueError, match="xtol must be positive"):
+        active.level_curve({}, [6e3], xtol=float("nan"))
+    with pytest.raises(ValueError, match=r"x \(values of k2\) must be positive and finite"):
+        active.level_curve({}, [-6e3])

@@ -91,3 +91,14 @@ def test_bad_inputs_are_named(call, word):
 def test_iteration_that_does_not_converge_says_so():
     with pytest.raises(RuntimeError, match="did not converge"):
         wb.damping_ratio_iteration(16, 34, max_iter=2)
+
+
+def test_iteration_accepts_numpy_integers_and_reports_its_last_change():
+    import numpy as np
+
+    z, n = wb.damping_ratio_iteration(16.0, 34.0, max_iter=np.int64(50))
+    assert z == pytest.approx(wb.damping_ratio_printed(16.0, 34.0), abs=1e-11)
+    with pytest.raises(RuntimeError, match="last change 0.3"):      # from 0 to the first iterate
+        wb.damping_ratio_iteration(16.0, 34.0, max_iter=1)
+    with pytest.raises(ValueError, match="max_iter must be an integer"):
+        wb.damping_ratio_iteration(16.0, 34.0, max_iter=True)

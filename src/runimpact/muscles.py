@@ -140,7 +140,7 @@ __all__ = [
     "force_length", "force_velocity", "cc_velocity", "force_velocity_slopes",
     "force_velocity_slope_expressions", "sec_force",
     "sec_strain_at_fo", "MuscleParameters", "opensim_parameters", "Muscle", "leg_muscles",
-    "isometric_equilibrium", "contraction_velocity", "muscle_derivatives",
+    "isometric_equilibrium", "contraction_velocity", "muscle_derivatives", "STATE_TOLERANCE",
     "GAIT10DOF18MUSC", "path_length", "moment_arms", "joint_torques",
     "ANGLE_SYMBOLS", "FIT_RANGES", "PathPolynomial", "path_polynomial", "joint_torque_expressions",
 ]
@@ -280,6 +280,14 @@ def _array(name, value, lo=None, hi=None, strict_lo=False):
     return arr
 
 
+def _scalar(name, value, lo=None, hi=None, strict_lo=False) -> float:
+    """One number, checked as :func:`_array`; an array is refused, naming the parameter."""
+    arr = _array(name, value, lo, hi, strict_lo)
+    if arr.ndim != 0 and arr.size != 1:
+        raise ValueError(f"{name} must be a single number, got an array of shape {arr.shape}")
+    return float(arr.reshape(()))
+
+
 def _out(x):
     x = np.asarray(x, dtype=float)
     return float(x) if x.ndim == 0 else x
@@ -302,7 +310,7 @@ def time_constants(ft) -> tuple[float, float]:
     (t_R, t_F) : (float, float)
         Rise and fall time constants [s] (``30 - 25 FT`` and ``45 - 30 FT`` ms).
     """
-    ft = float(_array("ft (fast-twitch fraction)", ft, 0.0, 1.0))
+    ft = _scalar("ft (fast-twitch fraction)", ft, 0.0, 1.0)
     return float(_f_tR(ft)), float(_f_tF(ft))
 
 
@@ -320,7 +328,7 @@ def hill_constants(ft) -> tuple[float, float]:
         ``a_R = 0.1 + 0.4 FT`` [-] and ``b_R = a_R (4 + 8 FT)`` [1/s]
         (``b = b_R L_o`` [m/s]).
     """
-    ft = float(_array("ft (fast-twitch fraction)", ft, 0.0, 1.0))
+    ft = _scalar("ft (fast-twitch fraction)", ft, 0.0, 1.0)
     return float(_f_aR(ft)), float(_f_bR(ft))
 
 
@@ -371,8 +379,8 @@ def activation_step(t, excitation, a0, t_rise, t_fall):
         A(t) [-].
     """
     t = _array("t [s]", t, 0.0)
-    e = float(_array("excitation", excitation, 0.0, 1.0))
-    a0 = float(_array("a0 (initial activation)", a0, 0.0, 1.0))
+    e = _scalar("excitation", excitation, 0.0, 1.0)
+    a0 = _scalar("a0 (initial activation)", a0, 0.0, 1.0)
     tr = checks.positive("t_rise [s]", t_rise)
     tf = checks.positive("t_fall [s]", t_fall)
     lam = e / tr + (1 - e) / tf
@@ -398,15 +406,15 @@ def force_length(l_cc, l_opt, width=FALLBACK_WIDTH):
     """
     l = _array("l_cc [m]", l_cc, 0.0)
     lo = checks.positive("l_opt [m]", l_opt)
-    w = float(_array("width", width, 0.0, 1.0, strict_lo=True))
+    w = _scalar("width", width, 0.0, 1.0, strict_lo=True)
     return _out(_f_fl(l, lo, w))
 
 
 def _fv_params(f_max, activation, fl, ft, plateau, l_opt):
     fo = checks.positive("f_max [N]", f_max)
-    a = float(_array("activation", activation, 0.0, 1.0, strict_lo=True))
-    fl = float(_array("fl (force-length factor)", fl, 0.0, 1.0, strict_lo=True))
-    ft = float(_array("ft (fast-twitch fraction)", ft, 0.0, 1.0))
+    a = _scalar("activation", activation, 0.0, 1.0, strict_lo=True)
+    fl = _scalar("fl (force-length factor)", fl, 0.0, 1.0, strict_lo=True)
+    ft = _scalar("ft (fast-twitch fraction)", ft, 0.0, 1.0)
     cs = checks.positive("plateau (C_S)", plateau)
     if cs <= 1:
         raise ValueError(f"plateau (C_S) must be > 1, got {plateau!r}")
@@ -534,8 +542,14 @@ def sec_force(l_sec, l_slack, f_max, k=SEC_K, ck=SEC_CK):
     l = _array("l_sec [m]", l_sec, 0.0)
     lu = checks.positive("l_slack [m]", l_slack)
     fo = checks.positive("f_max [N]", f_max)
-    return _out(_f_sec(l, lu, fo, checks.positive("k (SEC stiffness)", k),
-                       checks.positive("ck (SEC scaling coefficient)", ck)))
+    k = checks.positive("k (SEC stiffness)", k)
+    ck = checks.positive("ck (SEC scaling coefficient)", ck)
+    with np.errstate(over="ignore"):
+        f = _f_sec(l, lu, fo, k, ck)
+    if not np.all(np.isfinite(f)):
+        raise ValueError(f"l_sec [m] = {l_sec!r:.80} stretches the SEC so far (L_SEC/L_u - 1 up to "
+                         f"{np.max(l) / lu - 1:.3g}) that its force overflows")
+    return _out(f)
 
 
 def sec_strain_at_fo(k=SEC_K, ck=SEC_CK) -> float:
@@ -635,6 +649,35 @@ class MuscleParameters:
 # the musculotendon unit: state (A, L_CC), force from the SEC
 # ---------------------------------------------------------------------------
 
+#: How far an active state may leave [0, 1] (an integrator's step) before it is refused [-];
+#: within it the laws clamp A.
+STATE_TOLERANCE = 1e-6
+
+
+def _check_params(p):
+    if not isinstance(p, MuscleParameters):
+        raise TypeError(f"p must be a MuscleParameters (muscles.opensim_parameters(...)), got {type(p).__name__}")
+
+
+def _state_value(p, name, value, lo=None, hi=None) -> float:
+    """A scalar state of muscle ``p`` for the contraction dynamics: finite, and within [lo, hi]
+    (the active state within STATE_TOLERANCE of it); the message names the muscle."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"muscle {p.name!r}: {name} must be a number, got {value!r}")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"muscle {p.name!r}: {name} must be a number, got {value!r:.80}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"muscle {p.name!r}: {name} must be finite, got {value!r}")
+    tol = STATE_TOLERANCE if hi is not None else 0.0
+    if lo is not None and v < lo - tol:
+        raise ValueError(f"muscle {p.name!r}: {name} must be >= {lo}, got {value!r}")
+    if hi is not None and v > hi + tol:
+        raise ValueError(f"muscle {p.name!r}: {name} must be <= {hi}, got {value!r}")
+    return v
+
+
 def _fv_tuple(p: MuscleParameters, activation, fl):
     return (p.f_max, activation, fl, p.a_rel, p.b_rel, p.l_opt, p.plateau)
 
@@ -666,8 +709,21 @@ def contraction_velocity(p: MuscleParameters, f_m, activation, l_cc):
     -------
     float
         v_CC [m/s], lengthening positive.
+
+    Raises
+    ------
+    TypeError
+        If ``p`` is not a :class:`MuscleParameters`.
+    ValueError
+        For a force, active state or CC length that is not finite, a
+        negative force or CC length, or an active state outside [0, 1]
+        by more than :data:`STATE_TOLERANCE` (the message names the muscle).
     """
-    a = max(float(activation), MIN_ACTIVATION)
+    _check_params(p)
+    f_m = _state_value(p, "f_m [N]", f_m, 0.0)
+    activation = _state_value(p, "activation", activation, 0.0, 1.0)
+    l_cc = _state_value(p, "l_cc [m]", l_cc, 0.0)
+    a = max(activation, MIN_ACTIVATION)
     fl = max(float(_f_fl(l_cc, p.l_opt, p.width)), MIN_ACTIVATION)
     args = _fv_tuple(p, a, fl)
     fov = p.f_max * a * fl
@@ -698,9 +754,28 @@ def muscle_derivatives(p: MuscleParameters, state, excitation, l_mt):
     Returns
     -------
     (dA/dt [1/s], dL_CC/dt [m/s], F_m [N])
+
+    Raises
+    ------
+    TypeError
+        If ``p`` is not a :class:`MuscleParameters`.
+    ValueError
+        For an excitation outside [0, 1], a state that is not two finite
+        numbers (an active state outside [0, 1] by more than
+        :data:`STATE_TOLERANCE`, a negative CC length), or a musculotendon
+        length that is not positive and finite (the message names the muscle).
     """
-    e = float(_array(f"muscle {p.name!r}: excitation", excitation, 0.0, 1.0))
-    a, l_cc = float(state[0]), float(state[1])
+    _check_params(p)
+    e = _scalar(f"muscle {p.name!r}: excitation", excitation, 0.0, 1.0)
+    try:
+        st = np.asarray(state, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"muscle {p.name!r}: state must be (A, L_CC), two numbers, got {state!r:.80}") from None
+    if st.shape != (2,):
+        raise ValueError(f"muscle {p.name!r}: state must be (A, L_CC), two numbers, got shape {st.shape}")
+    a = _state_value(p, "state A (active state)", st[0], 0.0, 1.0)
+    l_cc = _state_value(p, "state L_CC [m]", st[1], 0.0)
+    l_mt = checks.positive(f"muscle {p.name!r}: l_mt [m]", l_mt)
     f = float(_f_sec(max(l_mt - l_cc, 0.0), p.l_slack, p.f_max, p.k, p.ck))
     da = float(_f_act(e, min(max(a, 0.0), 1.0), p.t_rise, p.t_fall))
     return da, contraction_velocity(p, f, a, l_cc), f
@@ -734,7 +809,7 @@ def isometric_equilibrium(p: MuscleParameters, l_mt, activation=1.0):
     """
     from scipy.optimize import brentq
     l_mt = checks.positive(f"muscle {p.name!r}: l_mt [m]", l_mt)
-    a = float(_array(f"muscle {p.name!r}: activation", activation, 0.0, 1.0, strict_lo=True))
+    a = _scalar(f"muscle {p.name!r}: activation", activation, 0.0, 1.0, strict_lo=True)
     lo_cc, hi_cc = (1 - p.width) * p.l_opt, (1 + p.width) * p.l_opt
     hi = min(hi_cc, l_mt - p.l_slack)
     if hi <= lo_cc:

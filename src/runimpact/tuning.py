@@ -316,11 +316,15 @@ def cost(name: str, feats: Features, reference: Mapping[str, float]) -> np.ndarr
         finite or (for ``J_fv``'s divisions) not positive.
     """
     _cost_name(name)
+    if not isinstance(feats, Features):
+        raise TypeError(f"feats must be a Features (tuning.features(...)), got {type(feats).__name__}")
+    if not isinstance(reference, Mapping):
+        raise TypeError(f"reference must be a mapping of the default shoe's features, got {reference!r:.80}")
     ref = {}
     for k in _NEEDS[name]:
         if k not in reference:
             raise ValueError(f"reference lacks {k!r}: {name} needs {_NEEDS[name]} of the default shoe")
-        v = float(reference[k])
+        v = _reference_value(k, reference[k])
         if not math.isfinite(v) or v <= 0:
             raise ValueError(f"reference {k} = {reference[k]!r} is not a positive finite number, so "
                              f"{name} is undefined for this body"
@@ -336,11 +340,20 @@ def cost(name: str, feats: Features, reference: Mapping[str, float]) -> np.ndarr
     return np.where(np.isfinite(j), j, np.inf)
 
 
+def _reference_value(key, value) -> float:
+    """A reference feature as a float; a non-number is refused, naming the feature (NaN is kept)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ValueError(f"reference {key} must be a number [SI units], got {value!r:.80}")
+    return float(value)
+
+
 def defined(name: str, reference: Mapping[str, float]) -> bool:
     """Whether cost ``name`` is defined against ``reference`` (its features positive and finite)."""
     _cost_name(name)
-    return all(math.isfinite(float(reference.get(k, math.nan))) and float(reference[k]) > 0
-               for k in _NEEDS[name])
+    if not isinstance(reference, Mapping):
+        raise TypeError(f"reference must be a mapping of the default shoe's features, got {reference!r:.80}")
+    vals = [_reference_value(k, reference[k]) if k in reference else math.nan for k in _NEEDS[name]]
+    return all(math.isfinite(v) and v > 0 for v in vals)
 
 
 # ---------------------------------------------------------------------------
@@ -408,6 +421,8 @@ def _vector(name, value, n=None):
         a = np.atleast_1d(np.asarray(value, dtype=float))
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be an array of numbers, got {value!r:.80}") from None
+    if np.asarray(value).dtype == bool:
+        raise ValueError(f"{name} must be an array of numbers, not of booleans, got {value!r}")
     if a.ndim != 1 or a.size == 0:
         raise ValueError(f"{name} must be a non-empty 1-D array, got shape {a.shape}")
     if n is not None and a.size != n:
@@ -494,8 +509,11 @@ def compass_search(fun: Callable[[np.ndarray], np.ndarray], x0, lower, upper, *,
         raise ValueError(f"min_step ({min_step!r}) must not exceed step ({step!r})")
     max_evaluations = _count("max_evaluations", max_evaluations)
     if target is not None:
+        if isinstance(target, (bool, np.bool_)) or not isinstance(target, numbers.Real) \
+                or math.isnan(float(target)):
+            raise ValueError(f"target must be a number (or None: no target), got {target!r}")
         target = float(target)
-    if pattern not in PATTERNS:
+    if not isinstance(pattern, str) or pattern not in PATTERNS:
         raise ValueError(f"pattern must be one of {PATTERNS}, got {pattern!r}")
     dirs = [s * e for e in np.eye(n) for s in (1.0, -1.0)]
     if pattern == "rose":
@@ -503,12 +521,18 @@ def compass_search(fun: Callable[[np.ndarray], np.ndarray], x0, lower, upper, *,
             raise ValueError(f"pattern 'rose' has 2**n diagonal directions; use 'compass' for n = {n} > 6")
         dirs += [np.array(c, dtype=float) for c in np.ndindex(*(2,) * n)]
         dirs = dirs[:2 * n] + [2.0 * c - 1.0 for c in dirs[2 * n:]]
+    if isinstance(names, (str, bytes)):
+        raise ValueError(f"names must be a sequence of {n} coordinate names, got the string {names!r}")
     names = [f"x[{i}]" for i in range(n)] if names is None else [str(s) for s in names]
     if len(names) != n:
         raise ValueError(f"names must have {n} entries (as x0), got {len(names)}")
 
     def evaluate(X):
-        v = np.asarray(fun(np.array(X, dtype=float)), dtype=float).ravel()
+        out = fun(np.array(X, dtype=float))
+        try:
+            v = np.asarray(out, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise ValueError(f"fun must return numbers (one per point), got {out!r:.80}") from None
         if v.size != len(X):
             raise ValueError(f"fun returned {v.size} values for {len(X)} points")
         return np.where(np.isfinite(v), v, np.inf)
@@ -700,7 +724,8 @@ class ActiveModel:
     ------
     ValueError
         For an unknown parameter, bounds that are not positive increasing
-        pairs, a default coupling outside its bounds, or a default run
+        pairs, a default coupling outside its bounds, a bad search setting
+        (``step``, ``min_step``, ``max_evaluations``, ``coarse``), or a default run
         whose Lambda cannot be measured.  A default run without an impact
         peak is accepted: ``J_f`` and ``J_fv`` are then undefined
         (:meth:`defined`) and :meth:`tune` refuses them, naming the reason.
@@ -725,6 +750,8 @@ class ActiveModel:
                 raise ValueError(f"bounds: {base.name!r} has no parameter {k!r}; its parameters are "
                                  f"{sorted(known)}")
             try:
+                if isinstance(b, (str, bytes)) or any(isinstance(v, (bool, np.bool_)) for v in b):
+                    raise TypeError
                 lo, hi = (float(v) for v in b)
             except (TypeError, ValueError):
                 raise ValueError(f"bounds[{k!r}] must be a pair (low, high) [SI units], got {b!r}") from None
@@ -734,6 +761,8 @@ class ActiveModel:
                 raise ValueError(f"bounds[{k!r}] = {b!r} do not contain the default {k} = {vals[k]:g}")
             self.bounds[k] = (lo, hi)
         self.names = tuple(self.bounds)
+        if isinstance(shoe, (str, bytes)):
+            raise ValueError(f"shoe must be a sequence of parameter names, e.g. ('b', 'd'), got the string {shoe!r}")
         for s in shoe:
             if s not in known:
                 raise ValueError(f"shoe: {base.name!r} has no parameter {s!r}; its parameters are "
@@ -746,7 +775,11 @@ class ActiveModel:
         self.wobbling, self.rigid = wobbling, rigid
         self.window = _positive("window", window)
         self.t_end, self.dt = _positive("t_end", t_end), _positive("dt", dt)
-        self.settings = {"step": step, "min_step": min_step, "max_evaluations": max_evaluations}
+        step, min_step = _positive("step", step), _positive("min_step", min_step)
+        if min_step > step:
+            raise ValueError(f"min_step ({min_step!r}) must not exceed step ({step!r})")
+        self.settings = {"step": step, "min_step": min_step,
+                         "max_evaluations": _count("max_evaluations", max_evaluations)}
         if isinstance(coarse, bool) or not isinstance(coarse, numbers.Integral) or coarse < 0 or coarse == 1:
             raise ValueError(f"coarse must be 0 (no coarse grid) or an integer of at least 2, got {coarse!r}")
         self.coarse = int(coarse)
@@ -846,6 +879,8 @@ class ActiveModel:
         for k, v in (start or {}).items():
             if k not in self.names:
                 raise ValueError(f"start: {k!r} is not a controlled parameter {self.names}")
+            if isinstance(v, (bool, np.bool_)) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+                raise ValueError(f"start: {k} must be a finite number [SI units], got {v!r}")
             x0[k] = float(v)
         for k in self.names:
             lo, hi = self.bounds[k]
@@ -949,10 +984,14 @@ class ActiveModel:
         from scipy.optimize import brentq
 
         s = self._shoe(shoe)
+        xtol = _positive("xtol", xtol)
         lam0 = self.default["lam"]
         lo, hi = np.log(self.bounds[self.names[1]])
         out = []
-        for xv in np.asarray(x, dtype=float).ravel():
+        xs = np.asarray(x, dtype=float).ravel()
+        if not np.all(np.isfinite(xs)) or np.any(xs <= 0):
+            raise ValueError(f"x (values of {self.names[0]}) must be positive and finite, got {x!r:.80}")
+        for xv in xs:
             def g(z, xv=xv):
                 f = self.evaluate(s, [[xv, math.exp(z)]])
                 if not math.isfinite(f.lam[0]):

@@ -70,6 +70,7 @@ paper: thigh and shank ("calf") mass fractions of the subject's sex.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Mapping
 
@@ -190,17 +191,18 @@ def damping_ratio_iteration(f_dn, sigma, tol: float = 1e-12, max_iter: int = 200
     f = checks.positive("f_dn [Hz]", f_dn)
     s = checks.positive("sigma [1/s]", sigma)
     tol = checks.positive("tol", tol)
-    if not isinstance(max_iter, int) or isinstance(max_iter, bool) or max_iter < 1:
+    if not isinstance(max_iter, numbers.Integral) or isinstance(max_iter, (bool, np.bool_)) or max_iter < 1:
         raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
-    z = 0.0
-    for i in range(1, max_iter + 1):
+    z, change = 0.0, math.inf
+    for i in range(1, int(max_iter) + 1):
         fn = f / math.sqrt(1.0 - z * z)
         new = s / math.hypot(s, 2 * math.pi * fn)
-        if abs(new - z) < tol:
+        change = abs(new - z)
+        if change < tol:
             return new, i
         z = new
     raise RuntimeError(f"damping-ratio iteration did not converge in max_iter = {max_iter} steps "
-                       f"(f_dn = {f} Hz, sigma = {s} 1/s; last change {abs(new - z):.3g})")
+                       f"(f_dn = {f} Hz, sigma = {s} 1/s; last change {change:.3g})")
 
 
 def natural_frequency(f_dn, zeta) -> float:
