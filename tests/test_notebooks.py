@@ -2,8 +2,8 @@
 
 Exercises are written in sphinx-exercise's form (see
 :mod:`runimpact.book.exercises`): a labelled ``{exercise}`` whose statement
-names the answers (``**Your answer:**`` with each variable, unit and
-tolerance), a placeholder cell, the solution's prose *and code cells*
+names every variable its checks compare (with unit and tolerance, e.g. a
+``**Your answer:**`` line), a placeholder cell, the solution's prose *and code cells*
 between ``{solution-start}`` and ``{solution-end}`` (a collapsed dropdown
 that holds the code and its output; the teacher's build removes it), and
 check cells that use ``runimpact.book.exercises``.
@@ -127,8 +127,6 @@ def test_new_form_exercises(path):
         for name in subjects:
             assert f"`{name}`" in statement, (
                 f"{where}: the statement does not name `{name}`, which the check compares")
-        assert "**Your answer:**" in statement or not subjects, (
-            f"{where}: the statement does not say which variables to assign")
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
