@@ -185,7 +185,7 @@ class MusculoskeletalModel:
             for q in _MUSCLE_PARAMS:
                 v = values[f"{q}_{m}"]
                 if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                    raise ValueError(f"muscle {m!r}: parameter {q}_{m!r} must be > 0, got {v!r}")
+                    raise ValueError(f"muscle {m!r}: parameter '{q}_{m}' must be > 0, got {v!r}")
         t = values["t_excitation"]
         if not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
             raise ValueError(f"parameter 't_excitation' [s] must be > 0, got {t!r}")

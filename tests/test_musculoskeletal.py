@@ -1,0 +1,252 @@
+"""The planar musculoskeletal running model (runimpact.musculoskeletal) against independent answers.
+
+Independent answers: the muscle laws' own numerical implementation
+(runimpact.muscles.muscle_derivatives, sec_force, activation_rate, the
+path polynomials and gait10dof18musc's paths); the joint torques of
+runimpact.muscles.joint_torque_expressions; the bare planar model of the
+same skeleton (joints locked, the muscles can move nothing); the tibial
+load recomputed here from Newton's second law for the foot and the muscle
+forces; impulse and momentum of the whole body.
+"""
+
+import numpy as np
+import pytest
+import sympy as sm
+
+from runimpact import anthropometry, wobbling
+from runimpact import muscles as mus
+from runimpact import musculoskeletal as ms
+from runimpact import planar as pl
+
+MASS, STATURE = 77.1, 1.84
+BW = MASS * 9.81
+Q0 = {"angle": 0.05, "hip": 0.45, "knee": -0.35, "ankle": 0.1}
+U0 = {"hip": -3.0, "knee": -3.0}
+VCOM = (3.5, -0.6)
+EXC = {"vasti": 0.4, "soleus": 0.4, "gastrocnemius": 0.3, "glutei": 0.3, "tibialis_anterior": 0.3,
+       "hamstrings": 0.2, "rectus_femoris": 0.1, "iliopsoas": 0.05}
+LOCK_MUSCLES = ("soleus", "tibialis_anterior", "vasti")
+
+
+@pytest.fixture(scope="module")
+def model():
+    m = ms.running_model(MASS, STATURE, excitations=EXC)
+    m.compiled()
+    return m
+
+
+@pytest.fixture(scope="module")
+def stance(model):
+    return ms.simulate(model, 0.1, q0=Q0, u0=U0, com_velocity=VCOM, touchdown=True)
+
+
+def _state(model, q0=Q0, u0=U0):
+    return model.initial_state(q0, u0, com_velocity=VCOM, touchdown=True)
+
+
+# ===================================================================== structure
+def test_structure_comes_from_the_declaration(model):
+    sk = model.skeleton
+    assert [s.name for s in sk.segments] == ["hat", "thigh", "shank", "foot"]
+    assert [w.name for w in sk.wobbling] == ["hat_wob", "thigh_wob", "shank_wob"]
+    assert [c.name for c in sk.contacts] == list(ms.CONTACT_ELEMENTS)
+    sys_ = model.derive()
+    assert [s.name for s in sys_.q] == [f"q_{n}" for n in sk.coordinate_names]
+    assert [s.name for s, _ in sys_.extra] == [f"{k}_{m}" for m in mus.MUSCLES for k in ("A", "Lcc")]
+    # whole body: de Leva's fractions add up to the body mass (swing leg lumped into the HAT)
+    assert sk.total_mass() == pytest.approx(MASS * sum(
+        r.mass * (2 if n in ("upper_arm", "forearm", "hand", "thigh", "shank", "foot") else 1)
+        for n, r in anthropometry.DE_LEVA["male"].items()), rel=1e-12)
+    # wobbling fractions of Miller & Hamill for thigh and calf, k and c from the identification
+    vals = sk.values()
+    thigh_rigid = sk.segment("thigh").mass
+    assert vals["m_thigh_wob"] / (vals["m_thigh_wob"] + thigh_rigid) == pytest.approx(0.66)
+    ident = wobbling.identify(vals["m_shank_wob"], 22.0, 28.0)
+    assert vals["k_long_shank"] == pytest.approx(ident.k) and vals["c_long_shank"] == pytest.approx(ident.c)
+
+
+def test_joint_torques_are_the_muscles_moment_arms(model):
+    """F_<joint>_torque = passive + sum F_m r_mj(q), with r from muscles.joint_torque_expressions."""
+    sys_ = model.derive()
+    forces = dict(sys_.forces)
+    sym = {s.name: s for s in sys_.q + sys_.u + sys_.params}
+    F = {m: sm.Symbol(f"F_mus_{m}", real=True) for m in model.muscles}
+    ref = mus.joint_torque_expressions(model.paths, F)
+    for j, jn in ms.JOINT_MAP.items():
+        tau = [e for s, e in forces.items() if s.name == f"F_{j}_torque"][0]
+        angles = {mus.ANGLE_SYMBOLS[ms.JOINT_MAP[k]]: sym[f"q_{k}"] for k in ms.JOINT_MAP}
+        passive = -sym[f"k_{j}"] * (sym[f"q_{j}"] - sym[f"angle0_{j}"]) - sym[f"c_{j}"] * sym[f"u_{j}"]
+        assert sm.expand(tau - passive - ref[jn].xreplace(angles)) == 0, j
+    assert set(model.ankle_muscles) == {"gastrocnemius", "soleus", "tibialis_anterior"}
+
+
+def test_muscle_states_follow_the_muscle_laws(model):
+    """Compiled dA/dt, dL_CC/dt and F_m equal muscles.muscle_derivatives at the same length."""
+    y = _state(model)
+    idx = {n: i for i, n in enumerate(model.state_names)}
+    rng = np.random.default_rng(3)
+    checked = 0
+    for trial in range(4):
+        yy = y.copy()
+        for m in model.muscles:
+            yy[idx[f"A_{m}"]] = rng.uniform(0.02, 1.0)
+        out, _ = model.evaluate(yy)
+        for m in model.muscles:
+            p = model.muscles[m].params
+            l_mt = out[f"muscle.{m}.length"]
+            # CC lengths spread over shortening, isometric-ish and lengthening branches
+            yy[idx[f"Lcc_{m}"]] = l_mt - p.l_slack * (1.0 + rng.uniform(0.0, 0.045))
+        out, dy = model.evaluate(yy)
+        for m in model.muscles:
+            p = model.muscles[m].params
+            e = out[f"muscle.{m}.excitation"]
+            da, dl, f = mus.muscle_derivatives(p, (yy[idx[f"A_{m}"]], yy[idx[f"Lcc_{m}"]]), e,
+                                               out[f"muscle.{m}.length"])
+            assert out[f"muscle.{m}.force"] == pytest.approx(f, rel=1e-9, abs=1e-9), m
+            assert dy[idx[f"A_{m}"]] == pytest.approx(da, rel=1e-9, abs=1e-12), m
+            assert dy[idx[f"Lcc_{m}"]] == pytest.approx(dl, rel=1e-8, abs=1e-12), m
+            checked += f > 0
+    assert checked > 10
+
+
+def test_path_lengths_are_gait10dof18musc_scaled(model):
+    y = _state(model)
+    out, _ = model.evaluate(y)
+    scale = model.skeleton.segment("shank").points["ankle"][1] / -ms.OPENSIM_SHANK_LENGTH
+    for m in model.muscles:
+        exact = mus.path_length(m, Q0["hip"], Q0["knee"], Q0["ankle"], scale=scale)
+        assert out[f"muscle.{m}.length"] == pytest.approx(exact, abs=3 * model.paths[m].max_length + 1e-4), m
+
+
+def test_excitation_is_piecewise_linear_in_the_nodes(model):
+    nodes = np.array([0.0, 0.5, 1.0, 0.2, 0.2, 0.9, 0.0, 0.3, 0.6])
+    m2 = model.with_excitations({"soleus": nodes})
+    T = m2.muscle_params["t_excitation"]
+    y = _state(m2)
+    clock = len(y) - 1
+    for t in (0.0, 0.013, 0.1, 0.2031, T, T + 0.05):
+        y[clock] = t
+        out, _ = m2.evaluate(y)
+        expect = np.interp(t, np.linspace(0, T, len(nodes)), nodes)
+        assert out["muscle.soleus.excitation"] == pytest.approx(expect, abs=1e-12), t
+
+
+# ==================================================================== reduction
+def test_locked_joints_reduce_to_the_bare_planar_model():
+    """Joints locked: active muscles move nothing; the GRF is the bare skeleton's (planar.simulate)."""
+    locked = {"hip": Q0["hip"], "knee": Q0["knee"], "ankle": Q0["ankle"]}
+    m = ms.running_model(MASS, STATURE, locked=locked, muscle_names=LOCK_MUSCLES,
+                         excitations={k: 1.0 for k in LOCK_MUSCLES})
+    q0 = {"angle": Q0["angle"]}
+    tol = dict(rtol=1e-10, atol=1e-12)     # the two step sequences differ (the muscles' states)
+    r = ms.simulate(m, 0.05, q0=q0, com_velocity=VCOM, touchdown=True, cc_start="isometric",
+                    activation0={k: 1.0 for k in LOCK_MUSCLES}, **tol)
+    bare = pl.simulate(m.skeleton, 0.05, q0=q0, com_velocity=VCOM, touchdown=True, **tol)
+    assert max(r.muscle_force[k].max() for k in LOCK_MUSCLES) > 500.0   # muscles do pull
+    assert r.grf_z.max() > BW
+    peak = r.grf_z.max()
+    assert np.max(np.abs(r.grf_z - bare.grf_z)) < 1e-6 * peak
+    assert np.max(np.abs(r.grf_x - bare.grf_x)) < 1e-6 * peak
+    # the tibial load is where the muscles show: compression exceeds the joint reaction's share
+    R = r.planar.joints["ankle"].force
+    phi = r.planar.segments["shank"].angle
+    axial_R = -(R[:, 0] * -np.sin(phi) + R[:, 1] * np.cos(phi))
+    assert np.all(r.tibial_compression >= 0.9 * axial_R - 1e-6)
+
+
+# ================================================================= tibial load
+def test_tibial_load_is_the_papers_definition(model):
+    """0.9 (sum of ankle muscle forces - ankle resultant), in the calf frame, recomputed here.
+
+    The resultant on the foot from the shank comes from Newton's second law for the foot
+    (its COM acceleration differentiated numerically on a fine output grid), the muscle
+    forces from the SEC law.
+    """
+    r = ms.simulate(model, 0.06, q0=Q0, u0=U0, com_velocity=VCOM, touchdown=True, dt=1e-5)
+    P = r.planar
+    t = r.t
+    foot = model.skeleton.segment("foot")
+    a = np.gradient(P.segments["foot"].com_velocity, t, axis=0)
+    fz = sum(P.contacts[c].fz for c in ms.CONTACT_ELEMENTS)
+    fx = sum(P.contacts[c].fx for c in ms.CONTACT_ELEMENTS)
+    R = np.column_stack([foot.mass * a[:, 0] - fx, foot.mass * (a[:, 1] + 9.81) - fz])
+    mp = model.muscle_params
+    fm = sum(mus.sec_force(np.maximum(r.outputs[f"muscle.{m}.length"] - r.l_cc[m], 0.0), mp[f"L_u_{m}"],
+                           mp[f"F_o_{m}"]) for m in ("gastrocnemius", "soleus", "tibialis_anterior"))
+    phi = P.segments["shank"].angle
+    e_long = np.column_stack([-np.sin(phi), np.cos(phi)])
+    e_perp = np.column_stack([np.cos(phi), np.sin(phi)])
+    T = 0.9 * (fm[:, None] * e_long - R)
+    comp = np.sum(T * e_long, axis=1)
+    shear = np.sum(T * e_perp, axis=1)
+    inner = slice(5, -5)      # np.gradient is first order at the ends
+    scale = np.max(np.abs(comp))
+    assert scale > BW
+    assert np.max(np.abs(comp[inner] - r.tibial_compression[inner])) < 2e-3 * scale
+    assert np.max(np.abs(shear[inner] - r.tibial_shear[inner])) < 2e-3 * scale
+    # and exactly (same expressions) against the planar joint reaction
+    Rp = P.joints["ankle"].force
+    Tp = 0.9 * (fm[:, None] * e_long - Rp)
+    assert np.allclose(np.sum(Tp * e_long, axis=1), r.tibial_compression, rtol=1e-6, atol=1e-6 * scale)
+
+
+# ======================================================================= stance
+def test_stance_runs_and_the_grf_is_plausible(model, stance):
+    r = stance
+    P = r.planar
+    t = r.t
+    assert np.all(r.grf_z >= 0)
+    first = t <= 0.05
+    i = int(np.argmax(np.where(first, r.grf_z, -np.inf)))
+    # an impact peak in the first 50 ms of a few body weights (untracked controls: no runner's value)
+    assert 0.01 < t[i] < 0.04
+    assert 1.0 * BW < r.grf_z[i] < 6.0 * BW
+    # braking, and friction never exceeds mu times the normal force at any element
+    assert np.mean(r.grf_x[first]) < 0
+    mu = model.skeleton.values()["mu"]
+    for c in ms.CONTACT_ELEMENTS:
+        assert np.all(np.abs(P.contacts[c].fx) <= mu * P.contacts[c].fz + 1e-9)
+    # impulse and momentum of the whole body
+    imp_z = np.trapezoid(r.grf_z - BW, t)
+    imp_x = np.trapezoid(r.grf_x, t)
+    dv = P.com_velocity[-1] - P.com_velocity[0]
+    assert imp_z == pytest.approx(MASS * dv[1], rel=2e-3, abs=0.05)
+    assert imp_x == pytest.approx(MASS * dv[0], rel=2e-3, abs=0.05)
+    # muscles develop force from the paper's slack start, and activations follow excitations
+    assert all(r.muscle_force[m][0] == pytest.approx(0.0, abs=1e-6) for m in model.muscles)
+    assert r.muscle_force["vasti"].max() > 500.0
+    assert np.all((r.activation["soleus"] >= 0) & (r.activation["soleus"] <= 1))
+
+
+# ==================================================================== bad input
+def test_bad_inputs_are_named(model):
+    with pytest.raises(ValueError, match="soleus.*excitation node 3.*E_soleus_3"):
+        model.with_excitations({"soleus": [0.1, 0.2, 0.3, 1.5, 0, 0, 0, 0, 0]})
+    with pytest.raises(ValueError, match="vasti.*E_vasti_0"):
+        model.with_excitations({"vasti": -0.1})
+    with pytest.raises(ValueError, match="unknown muscle 'deltoid'"):
+        model.with_excitations({"deltoid": 0.5})
+    with pytest.raises(ValueError, match="F_o_soleus"):
+        model.with_params(F_o_soleus=-10.0)
+    with pytest.raises(ValueError, match="d2_heel"):
+        model.with_params(d2_heel=-1.0)
+    with pytest.raises(ValueError, match="activation0"):
+        model.initial_state(Q0, activation0={"soleus": 2.0})
+    with pytest.raises(ValueError, match="unknown coordinate"):
+        model.initial_state({"elbow": 0.1})
+    with pytest.raises(ValueError, match="cc_start"):
+        model.initial_state(Q0, cc_start="stretched")
+    with pytest.raises(ValueError, match="body_mass"):
+        ms.running_model(-70.0, 1.8)
+    with pytest.raises(ValueError, match="sex"):
+        ms.running_model(70.0, 1.8, sex="x")
+    with pytest.raises(ValueError, match="n_nodes"):
+        ms.running_model(70.0, 1.8, n_nodes=1)
+    with pytest.raises(ValueError, match="unknown muscle 'biceps'"):
+        ms.running_model(70.0, 1.8, muscle_names=("biceps",))
+    with pytest.raises(ValueError, match="unknown joint 'elbow'"):
+        ms.running_model(70.0, 1.8, locked={"elbow": 0.0})
+    with pytest.raises(ValueError, match="not parameters of the model"):
+        ms.running_model(70.0, 1.8, params={"k_elbow": 1.0})
+    with pytest.raises(ValueError, match="t_end"):
+        ms.simulate(model, -0.1)
