@@ -246,22 +246,38 @@ def test_runner_decisions_can_go_either_way():
     assert not pl.runner_internal_loading_decision(s, jl)["value"]
 
 
+def test_the_verdict_needs_both_tests():
+    def outs(o, il, who):
+        return {pl.ORDERING_ID: scorecard.Outcome(o, f"{who} ordering"),
+                pl.INTERNAL_LOADING_ID: scorecard.Outcome(il, f"{who} loading")}
+    c = pl.combine_claims(outs(True, True, "R"), outs(True, False, "D"))
+    assert c[pl.ORDERING_ID].value is True and "holds on both" in c[pl.ORDERING_ID].note
+    il = c[pl.INTERNAL_LOADING_ID]
+    assert il.value is False and "holds on the runner but not on the designed experiment" in il.note
+    assert "R loading" in il.note and "D loading" in il.note
+    c = pl.combine_claims(outs(False, False, "R"), outs(False, True, "D"))
+    assert c[pl.ORDERING_ID].value is False and "fails on both" in c[pl.ORDERING_ID].note
+    assert "holds on the designed experiment but not on the runner" in c[pl.INTERNAL_LOADING_ID].note
+
+
 @needs_rbds
 def test_claims_combine_the_runner_and_the_designed_experiment(runner, stored):
     rc = pl.runner_claims(runner, stored)
-    des = pl.designed_experiment()
     entries = {e.id: e for e in scorecard.compute([pl.ORDERING_ID, pl.INTERNAL_LOADING_ID])}
+    assert scorecard.REGISTRY[pl.ORDERING_ID].name.endswith("pin_linked.claims")
     for tid, key in ((pl.ORDERING_ID, "ordering"), (pl.INTERNAL_LOADING_ID, "internal_loading")):
         e = entries[tid]
-        both = rc[key]["value"] and des[tid].value
-        assert e.status == ("claim-holds" if both else "claim-fails"), e.note
+        assert f"Holds on the runner: {'yes' if rc[key]['value'] else 'no'}" in e.note, e.note
+        des_ok = "Holds on the designed experiment: yes" in e.note
+        assert des_ok or "Holds on the designed experiment: no" in e.note
+        assert e.status == ("claim-holds" if rc[key]["value"] and des_ok else "claim-fails"), e.note
         assert "REAL RUNNER" in e.note and "RBDS008" in e.note and "DESIGNED EXPERIMENT" in e.note
-        assert "Holds on the runner" in e.note and "Holds on the designed experiment" in e.note
         assert "Verdict" in e.note
     assert "joint reaction forces" in entries[pl.INTERNAL_LOADING_ID].note
     # without the runner's data: the stored values and stored joint loads, said so
     off = pl.runner_claims(None, stored)
     assert off["ordering"] == rc["ordering"] and not off["checked"]
+    assert "not re-evaluated" in pl.runner_outcomes(off)[pl.ORDERING_ID].note
 
 
 @needs_rbds
