@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from runimpact.book import scorecard
@@ -119,3 +120,17 @@ def test_explorer_identity_point(published):
     m = ex(1.47, 0.74, "J_f")["metrics"]
     assert m["tuned k2 (kN/m)"] == 6.0 and m["tuned c2 (N s/m)"] == 650.0 and m["cost after"] == 0.0
     assert m["impact peak after (BW)"] == m["default impact peak (BW)"]
+
+
+def test_study_functions_refuse_bad_inputs(published):
+    with pytest.raises(TypeError, match="active must be a runimpact.tuning.ActiveModel"):
+        am.shoes("published")
+    with pytest.raises(TypeError, match="active must be a runimpact.tuning.ActiveModel"):
+        am.retune(None)
+    with pytest.raises(ValueError, match="costs must be a sequence of cost names"):
+        am.retune(published, costs="J_f")
+    with pytest.raises(ValueError, match="costs: 'J' is not one of"):
+        am.retune(published, costs=["J"])
+    with pytest.raises(ValueError, match="n must be an integer of at least 2"):
+        am.landscape_grid(True)
+    assert am.landscape_grid(np.int64(3))[0].size == 3

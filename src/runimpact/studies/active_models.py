@@ -68,6 +68,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -214,8 +215,15 @@ def body(name: str) -> tuning.ActiveModel:
     raise ValueError(f"body must be one of {BODIES}, got {name!r}")
 
 
+def _active(active):
+    if not isinstance(active, tuning.ActiveModel):
+        raise TypeError(f"active must be a runimpact.tuning.ActiveModel (e.g. body('published')), "
+                        f"got {type(active).__name__}")
+
+
 def shoes(active: tuning.ActiveModel) -> dict:
     """The harder and the softer shoe of a body: its default shoe -/+ :func:`shoe_step`."""
+    _active(active)
     step = shoe_step()
     d = active.default_shoe
     return {"harder": {k: round(d[k] - step[k], 10) for k in ("b", "d")},
@@ -229,6 +237,12 @@ def retune(active: tuning.ActiveModel, costs=tuning.COSTS) -> dict:
     are left out.  An optimum on a bound is kept (its ``at_bound`` says so);
     the bound warning is not repeated here.
     """
+    _active(active)
+    if isinstance(costs, str) or not all(isinstance(c, str) for c in costs):
+        raise ValueError(f"costs must be a sequence of cost names from {tuning.COSTS}, got {costs!r}")
+    for c in costs:
+        if c not in tuning.COSTS:
+            raise ValueError(f"costs: {c!r} is not one of {tuning.COSTS}")
     out = {}
     for change, shoe in shoes(active).items():
         for c in costs:
@@ -241,9 +255,9 @@ def retune(active: tuning.ActiveModel, costs=tuning.COSTS) -> dict:
 
 def landscape_grid(n: int = 41) -> tuple[np.ndarray, np.ndarray]:
     """A log-spaced grid of ``n`` values of k2 [N/m] and of c2 [N s/m] over :data:`BOUNDS`."""
-    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, numbers.Integral) or n < 2:
         raise ValueError(f"n must be an integer of at least 2, got {n!r}")
-    return np.geomspace(*BOUNDS["k2"], n), np.geomspace(*BOUNDS["c2"], n)
+    return np.geomspace(*BOUNDS["k2"], int(n)), np.geomspace(*BOUNDS["c2"], int(n))
 
 
 def landscapes(active: tuning.ActiveModel, n: int = 41) -> dict:
