@@ -381,3 +381,10 @@ def test_contraction_velocity_refuses_bad_values(args, match):
         mu.contraction_velocity(P, *args)
     with pytest.raises(TypeError, match="p must be a MuscleParameters"):
         mu.contraction_velocity(None, *args)
+
+
+def test_mismatched_shapes_are_refused_by_name():
+    with pytest.raises(ValueError, match="excitation and activation must be numbers or arrays of one shape"):
+        mu.activation_rate([0.1, 0.2], [0.1, 0.2, 0.3], 0.01, 0.02)
+    with pytest.raises(ValueError, match="hip, knee and ankle must be numbers or arrays of one shape"):
+        mu.path_length("soleus", hip=[0.1, 0.2], knee=[-0.1, -0.2, -0.3])

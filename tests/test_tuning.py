@@ -344,3 +344,9 @@ def test_tune_and_level_curve_refuse_bad_values(active):
         active.level_curve({}, [6e3], xtol=float("nan"))
     with pytest.raises(ValueError, match=r"x \(values of k2\) must be positive and finite"):
         active.level_curve({}, [-6e3])
+
+
+def test_lambda_refuses_a_time_that_does_not_increase():
+    t = np.linspace(0.0, 0.2, 201)
+    with pytest.raises(ValueError, match="t must be strictly increasing"):
+        tu.soft_tissue_amplitude(t[::-1], np.sin(50 * t))

@@ -351,6 +351,11 @@ def activation_rate(excitation, activation, t_rise, t_fall):
     """
     e = _array("excitation", excitation, 0.0, 1.0)
     a = _array("activation", activation, 0.0, 1.0)
+    try:
+        np.broadcast_shapes(e.shape, a.shape)
+    except ValueError:
+        raise ValueError(f"excitation and activation must be numbers or arrays of one shape, got shapes "
+                         f"{e.shape} and {a.shape}") from None
     tr = checks.positive("t_rise [s]", t_rise)
     tf = checks.positive("t_fall [s]", t_fall)
     return _out(_f_act(e, a, tr, tf))
@@ -1000,7 +1005,11 @@ def _angles(hip, knee, ankle):
         if np.any(np.abs(v) > _KNEE_KNOTS[-1] + 1e-9):
             raise ValueError(f"{name} angle must lie within +-2.0944 rad (+-120 deg), the range of the "
                              f"model's splines, got {v!r}")
-    return np.broadcast_arrays(h, k, a)
+    try:
+        return np.broadcast_arrays(h, k, a)
+    except ValueError:
+        raise ValueError(f"hip, knee and ankle must be numbers or arrays of one shape, got shapes "
+                         f"{h.shape}, {k.shape}, {a.shape}") from None
 
 
 def path_length(muscle: str, hip=0.0, knee=0.0, ankle=0.0, scale: float = 1.0):

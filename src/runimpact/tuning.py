@@ -168,6 +168,10 @@ def soft_tissue_amplitude(t, relative, *, window: float = LAMBDA_WINDOW) -> floa
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2:
         raise ValueError(f"t must be a 1-D array of at least 2 samples, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise ValueError(f"t must be finite; it holds {np.count_nonzero(~np.isfinite(t))} NaN or infinite value(s)")
+    if np.any(np.diff(t) <= 0):
+        raise ValueError("t must be strictly increasing (time from touchdown [s])")
     if t[-1] - t[0] < window * (1 - 1e-9):
         raise ValueError(f"the record lasts {t[-1] - t[0]:.4g} s, less than the window of "
                          f"{window:g} s: Lambda needs the whole window")
@@ -871,6 +875,9 @@ class ActiveModel:
             If the search ran out of evaluations.
         """
         _cost_name(cost_name)
+        if target is not None and (isinstance(target, (bool, np.bool_)) or not isinstance(target, numbers.Real)
+                                   or math.isnan(float(target))):
+            raise ValueError(f"target must be a number (or None: no target), got {target!r}")
         if not self.defined(cost_name):
             raise ValueError(f"{cost_name} is undefined for this body: its default run has no impact "
                              f"peak ({self.default['reason']}); only J_v1 can be tuned")
