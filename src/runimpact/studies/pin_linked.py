@@ -1660,11 +1660,11 @@ def designed_experiment() -> Mapping[str, Outcome]:
             f"{_fmt_mm(max(tr['horizontal'].values()))} horizontally); its simulated GRF on a 1 ms grid "
             "is the target; the RIGID pin-linked model (wobbling masses fixed to their segments) is "
             "fitted with Allen et al.'s score + foot penalty (differential evolution, "
-            f"{len(FIT_SETTINGS['seeds'])} seeds per limit). ")
+            f"{len(FIT_SETTINGS['seeds'])} independent searches per limit). ")
     bests = ", ".join(f"{c} {o['best'][c]:.2f} % (vertical {_fmt_mm(o['d_vertical'][c])}, "
                       f"horizontal {_fmt_mm(o['d_horizontal'][c])})" for c in CONDITIONS)
     note_o = (head + f"Best objective and foot displacement per limit: {bests}. Test: (a) 20 mm > 40 mm > "
-              f"unrestricted by more than {o['margin']:.2f} points (the seeds' largest spread, at least "
+              f"unrestricted by more than {o['margin']:.2f} points (the searches' largest spread, at least "
               f"{ORDER_MARGIN}): {o['ordered']}; (b) the 20 mm fit hits its limit (within "
               f"{_fmt_mm(LIMIT_HIT)}): {o['hits_limit']}; (c) the unrestricted fit compresses the foot "
               f"by more than 40 mm: {o['needs_more_than_40mm']}. The claim holds only if all three do.")
@@ -2639,7 +2639,8 @@ def runner_study() -> Mapping[str, Outcome]:
             parts.append(f"with {what}: " + ", ".join(
                 f"{c} wobbling {wob[name][c]['objective']:.1f} %, rigid {rig[name][c]['objective']:.1f} %"
                 for c in CONDITIONS))
-    ho = (f"; held-out stances {stored['split']['held_out']} with the best training coefficients, "
+    held_idx = [r["index"] for r in stored["held_out"]["rigid"]["unrestricted"]] if "held_out" in stored else []
+    ho = (f"; held-out stances {held_idx} with the best training coefficients, "
           + "; ".join(parts))
     if runner is None:
         ho += "; RBDS data not found: stored values, not re-evaluated, no held-out evaluation without a fit"
