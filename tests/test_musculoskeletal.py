@@ -155,6 +155,37 @@ def test_locked_joints_reduce_to_the_bare_planar_model():
 
 
 # ================================================================= tibial load
+def _line_in_ground(m, hat, hip, knee, ankle, scale):
+    """Unit vector of a muscle's pull on the foot in the ground frame, from gait10dof18musc's
+    points placed in the pelvis frame by runimpact.muscles (numerically), turned by the HAT angle."""
+    pts = mus.GAIT10DOF18MUSC[m].points
+    i = max(k for k, p in enumerate(pts) if p.body == "calcn")
+    C = np.array(mus._to_pelvis("calcn", pts[i].xyz, hip, knee, ankle, scale))
+    Pp = np.array(mus._to_pelvis(pts[i - 1].body, pts[i - 1].xyz, hip, knee, ankle, scale))
+    d = (Pp - C)[:2] / np.linalg.norm(Pp - C, axis=0)      # in-plane part of the 3-D unit vector
+    c, s = np.cos(hat), np.sin(hat)
+    return np.column_stack([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+
+
+def test_ankle_lines_of_action_give_the_ankle_moment_arms():
+    """(C - A) x d equals the moment arm -dL/d(ankle) of runimpact.muscles at the same angles.
+
+    Exact for the soleus and tibialis anterior (tibia points); the gastrocnemius's femoral point
+    is placed with the extended knee's tibia origin, which moves 0.2 mm of moment arm at
+    0.5 rad of knee flexion (tolerance 0.5 mm).
+    """
+    scale = 1.07
+    lines = ms.ankle_lines_of_action(scale)
+    A = (0.0, -0.43 * scale)
+    k_, a_ = mus.ANGLE_SYMBOLS["knee_angle"], mus.ANGLE_SYMBOLS["ankle_angle"]
+    for m in ("gastrocnemius", "soleus", "tibialis_anterior"):
+        C = lines["_calcaneus"][m]
+        r_expr = (C[0] - A[0]) * lines[m][1] - (C[1] - A[1]) * lines[m][0]
+        f = sm.lambdify([k_, a_], r_expr)
+        for knee, ankle in ((-0.1, 0.0), (-0.5, 0.2), (-0.7, -0.3)):
+            r = mus.moment_arms(m, 0.3, knee, ankle, scale=scale)["ankle_angle"]
+            assert f(knee, ankle) == pytest.approx(r, abs=5e-4 if m == "gastrocnemius" else 1e-6), (m, knee)
+
 def test_tibial_load_is_the_papers_definition(model):
     """0.9 (sum of ankle muscle forces - ankle resultant), in the calf frame, recomputed here.
 
@@ -171,12 +202,17 @@ def test_tibial_load_is_the_papers_definition(model):
     fx = sum(P.contacts[c].fx for c in ms.CONTACT_ELEMENTS)
     R = np.column_stack([foot.mass * a[:, 0] - fx, foot.mass * (a[:, 1] + 9.81) - fz])
     mp = model.muscle_params
-    fm = sum(mus.sec_force(np.maximum(r.outputs[f"muscle.{m}.length"] - r.l_cc[m], 0.0), mp[f"L_u_{m}"],
-                           mp[f"F_o_{m}"]) for m in ("gastrocnemius", "soleus", "tibialis_anterior"))
+    hip, knee, ankle = (P.joints[j].angle for j in ("hip", "knee", "ankle"))
+    hat = P.segments["hat"].angle
+    pull = np.zeros((len(t), 2))
+    for m in ("gastrocnemius", "soleus", "tibialis_anterior"):
+        f = mus.sec_force(np.maximum(r.outputs[f"muscle.{m}.length"] - r.l_cc[m], 0.0), mp[f"L_u_{m}"],
+                          mp[f"F_o_{m}"])
+        pull += f[:, None] * _line_in_ground(m, hat, hip, knee, ankle, model.scale)
     phi = P.segments["shank"].angle
     e_long = np.column_stack([-np.sin(phi), np.cos(phi)])
     e_perp = np.column_stack([np.cos(phi), np.sin(phi)])
-    T = 0.9 * (fm[:, None] * e_long - R)
+    T = 0.9 * (pull - R)
     comp = np.sum(T * e_long, axis=1)
     shear = np.sum(T * e_perp, axis=1)
     inner = slice(5, -5)      # np.gradient is first order at the ends
@@ -184,10 +220,8 @@ def test_tibial_load_is_the_papers_definition(model):
     assert scale > BW
     assert np.max(np.abs(comp[inner] - r.tibial_compression[inner])) < 2e-3 * scale
     assert np.max(np.abs(shear[inner] - r.tibial_shear[inner])) < 2e-3 * scale
-    # and exactly (same expressions) against the planar joint reaction
-    Rp = P.joints["ankle"].force
-    Tp = 0.9 * (fm[:, None] * e_long - Rp)
-    assert np.allclose(np.sum(Tp * e_long, axis=1), r.tibial_compression, rtol=1e-6, atol=1e-6 * scale)
+    # the muscles matter: the joint resultant alone gives another compression
+    assert np.max(np.abs(comp - np.sum(-0.9 * R * e_long, axis=1))) > 0.2 * scale
 
 
 # ======================================================================= stance

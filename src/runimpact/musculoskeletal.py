@@ -41,9 +41,10 @@ What is modelled
   the resultant ankle joint force and the vector sum of ankle muscle
   forces", in the calf frame.  With ``R`` the force the shank exerts on the
   foot (planar's ``joint.ankle`` force: everything the shank transmits, as
-  the muscles enter as torques) and ``F_i`` the ankle-crossing muscles'
-  forces on the foot (pointing proximally), the force on the distal tibia
-  is ``T = 0.9 (sum_i F_i - R)``; its component along the calf's axis
+  the muscles enter as torques) and ``F_i d_i`` the ankle-crossing muscles'
+  forces on the foot (``d_i`` the unit vector from the muscle's calcaneus
+  point towards its proximal point, :func:`ankle_lines_of_action`), the
+  force on the distal tibia is ``T = 0.9 (sum_i F_i d_i - R)``; its component along the calf's axis
   (frame ``z``, proximal) is the **compression** and across it (frame
   ``x``, anterior) the **shear** [N] (outputs ``tibia.compression``,
   ``tibia.shear``).
@@ -82,9 +83,10 @@ Left out, stated
   (:data:`CONTACT_DEFAULTS`) give the heel element a force--deformation
   secant slope of 214 kN/m over 10 mm (the paper's "normal" shoe) and are
   otherwise illustrative.
-- Ankle muscle forces act along the calf's axis in the tibial-load output
-  (their lines of action in the OpenSim model are within a few degrees of
-  it); the torques use the full moment arms.
+- The ankle muscles' lines of action in the tibial load
+  (:func:`ankle_lines_of_action`) are gait10dof18musc's last path segment
+  (tibia or femur point to the calcaneus point), with the knee's moving
+  tibia origin held at its extended-knee position for the gastrocnemius.
 
 Units: SI throughout (m, kg, s, N, N m, rad).
 """
@@ -105,7 +107,7 @@ from .integrate import STATUS_MESSAGES
 
 __all__ = ["CONTACT_ELEMENTS", "CONTACT_DEFAULTS", "OPENSIM_SHANK_LENGTH", "TIBIAL_FRACTION",
            "JOINT_MAP", "MusculoskeletalModel", "MusculoskeletalResult", "running_model",
-           "simulate", "excitation_nodes_name"]
+           "simulate", "excitation_nodes_name", "ankle_lines_of_action"]
 
 #: The three foot contact elements (Miller & Hamill: heel, metatarsophalangeal joint, toe).
 CONTACT_ELEMENTS = ("heel", "mtp", "toe")
@@ -131,6 +133,74 @@ _MUSCLE_PARAMS = ("F_o", "L_o", "L_u", "W", "t_R", "t_F", "a_R", "b_R", "C_S", "
 def excitation_nodes_name(muscle: str, k: int) -> str:
     """Parameter name of excitation node ``k`` of a muscle, ``E_<muscle>_<k>`` [-]."""
     return f"E_{muscle}_{k}"
+
+
+def ankle_lines_of_action(scale: float = 1.0, muscles=("gastrocnemius", "soleus", "tibialis_anterior")) -> dict:
+    """Unit vectors of the ankle muscles' pull on the foot, in the calf (tibia) frame.
+
+    From gait10dof18musc (:data:`runimpact.muscles.GAIT10DOF18MUSC`): the
+    straight line from the muscle's calcaneus point, placed in the tibia
+    frame through the ankle rotation, towards the path point before it (on
+    the tibia; for the gastrocnemius the femoral condyle point active in
+    running's knee range, taken into the tibia frame by the knee rotation
+    with the tibia origin at its extended-knee position, a few millimetres
+    from where the knee's splines put it).  The calf frame is the tibia's
+    (``x`` anterior, ``z`` proximal; OpenSim's ``y``), scaled by ``scale``.
+
+    Parameters
+    ----------
+    scale : float
+        Geometry scale [-], > 0 (as :func:`runimpact.muscles.path_length`).
+    muscles : sequence of str
+        Ankle-crossing muscles.
+
+    The points' medio-lateral offsets (OpenSim's ``z``; every rotation is
+    about that axis, so they are constant) make the line slightly oblique
+    to the plane: ``(d_x, d_z)`` is the in-plane part of the 3-D unit
+    vector, the force the muscle exerts in the plane per newton of tension.
+
+    Returns
+    -------
+    dict
+        Muscle -> ``(d_x, d_z)``, SymPy expressions of the knee and ankle
+        angle symbols :data:`runimpact.muscles.ANGLE_SYMBOLS` [rad]; and
+        ``"_calcaneus"`` -> muscle -> the calcaneus point ``(x, z)`` [m] in
+        the tibia frame (for moment arms).
+    """
+    if not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
+        raise ValueError(f"parameter 'scale' must be > 0, got {scale!r}")
+    knee = mus.ANGLE_SYMBOLS["knee_angle"]
+    ankle = mus.ANGLE_SYMBOLS["ankle_angle"]
+    ca, sa = sm.cos(ankle), sm.sin(ankle)
+    ck, sk = sm.cos(knee), sm.sin(knee)
+    off = mus._CALCN_IN_TALUS
+    ank = mus._ANKLE_IN_TIBIA
+    tx0 = float(mus._spline("tx", *mus._KNEE_TX)(0.0))
+    ty0 = float(mus._spline("ty", *mus._KNEE_TY)(0.0))
+    out, calc = {}, {}
+    for m in muscles:
+        pts = mus.GAIT10DOF18MUSC[m].points
+        i = max(k for k, p in enumerate(pts) if p.body == "calcn")
+        c = pts[i]
+        prox = pts[i - 1]
+        cx, cy = scale * (c.xyz[0] + off[0]), scale * (c.xyz[1] + off[1])
+        cz = scale * (c.xyz[2] + off[2] + ank[2])
+        C = (ca * cx - sa * cy + scale * ank[0], sa * cx + ca * cy + scale * ank[1])
+        pz = scale * prox.xyz[2]
+        if prox.body == "tibia":
+            P = (scale * prox.xyz[0], scale * prox.xyz[1])
+        elif prox.body == "femur":
+            fx, fy = scale * (prox.xyz[0] - tx0), scale * (prox.xyz[1] - ty0)
+            P = (ck * fx + sk * fy, -sk * fx + ck * fy)     # rotation by -knee
+        else:
+            raise ValueError(f"muscle {m!r}: the point before its calcaneus point is on the "
+                             f"{prox.body}, not the tibia or femur")
+        dx, dz = P[0] - C[0], P[1] - C[1]
+        norm = sm.sqrt(dx ** 2 + dz ** 2 + (pz - cz) ** 2)     # the 3-D length: d is the in-plane part
+        out[m] = (dx / norm, dz / norm)
+        calc[m] = C
+    out["_calcaneus"] = calc
+    return out
 
 
 def _muscle_values(p: mus.MuscleParameters) -> dict:
@@ -161,6 +231,9 @@ class MusculoskeletalModel:
         ``t_F_<m>`` [s], ``a_R_<m>`` [-], ``b_R_<m>`` [1/s], ``C_S_<m>``,
         ``K_<m>``, ``C_K_<m>`` [-], ``E_<m>_<k>`` [-] in [0, 1],
         ``t_excitation`` [s]).
+    scale : float
+        Scale of gait10dof18musc's geometry [-] (the subject's shank over
+        :data:`OPENSIM_SHANK_LENGTH`).
     """
 
     skeleton: pl.PlanarModel
@@ -168,6 +241,7 @@ class MusculoskeletalModel:
     paths: Mapping[str, mus.PathPolynomial]
     n_nodes: int
     muscle_params: Mapping[str, float]
+    scale: float = 1.0
     _cache: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
@@ -196,7 +270,7 @@ class MusculoskeletalModel:
         rest = {k: v for k, v in values.items() if k not in self.muscle_params}
         sk = self.skeleton.with_params(**rest) if rest else self.skeleton
         mp = {**self.muscle_params, **mine}
-        return MusculoskeletalModel(sk, self.muscles, self.paths, self.n_nodes, mp, self._cache)
+        return MusculoskeletalModel(sk, self.muscles, self.paths, self.n_nodes, mp, self.scale, self._cache)
 
     def with_excitations(self, excitations: Mapping[str, object]) -> "MusculoskeletalModel":
         """A copy with new excitation nodes: muscle -> a number or ``n_nodes`` values in [0, 1]."""
@@ -294,9 +368,16 @@ class MusculoskeletalModel:
         phi = eq.outputs["seg.shank.angle"]
         e_long = (-sm.sin(phi), sm.cos(phi))
         e_perp = (sm.cos(phi), sm.sin(phi))
-        Fm = sum((sm.Symbol(f"F_mus_{m}", real=True) for m in self.ankle_muscles), sm.Integer(0))
-        Tx = TIBIAL_FRACTION * (Fm * e_long[0] - eq.outputs["joint.ankle.fx"])
-        Tz = TIBIAL_FRACTION * (Fm * e_long[1] - eq.outputs["joint.ankle.fz"])
+        lines = ankle_lines_of_action(self.scale, self.ankle_muscles)
+        Fx_m, Fz_m = sm.Integer(0), sm.Integer(0)
+        for m in self.ankle_muscles:
+            dx, dz = (d.xreplace(angles) for d in lines[m])
+            F = sm.Symbol(f"F_mus_{m}", real=True)
+            Fx_m += F * (dx * e_perp[0] + dz * e_long[0])
+            Fz_m += F * (dx * e_perp[1] + dz * e_long[1])
+            outputs[f"muscle.{m}.line_x"], outputs[f"muscle.{m}.line_z"] = dx, dz
+        Tx = TIBIAL_FRACTION * (Fx_m - eq.outputs["joint.ankle.fx"])
+        Tz = TIBIAL_FRACTION * (Fz_m - eq.outputs["joint.ankle.fz"])
         outputs["tibia.fx"], outputs["tibia.fz"] = Tx, Tz
         outputs["tibia.compression"] = Tx * e_long[0] + Tz * e_long[1]
         outputs["tibia.shear"] = Tx * e_perp[0] + Tz * e_perp[1]
@@ -585,7 +666,7 @@ def running_model(body_mass: float, stature: float, sex: str = "male", *, n_node
             mp[f"{q}_{m}"] = float(v)
         for k in range(n_nodes):
             mp[excitation_nodes_name(m, k)] = 0.0
-    model = MusculoskeletalModel(skeleton, chosen, paths, n_nodes, mp)
+    model = MusculoskeletalModel(skeleton, chosen, paths, n_nodes, mp, scale)
     if excitations:
         model = model.with_excitations(excitations)
     return model
