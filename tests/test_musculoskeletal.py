@@ -25,7 +25,7 @@ U0 = {"hip": -3.0, "knee": -3.0}
 VCOM = (3.5, -0.6)
 EXC = {"vasti": 0.4, "soleus": 0.4, "gastrocnemius": 0.3, "glutei": 0.3, "tibialis_anterior": 0.3,
        "hamstrings": 0.2, "rectus_femoris": 0.1, "iliopsoas": 0.05}
-LOCK_MUSCLES = ("soleus", "tibialis_anterior", "vasti")
+LOCK_MUSCLES = ("soleus",)
 
 
 @pytest.fixture(scope="module")
@@ -262,6 +262,10 @@ def test_bad_inputs_are_named(model):
         model.with_excitations({"deltoid": 0.5})
     with pytest.raises(ValueError, match="F_o_soleus"):
         model.with_params(F_o_soleus=-10.0)
+    with pytest.raises(ValueError, match="muscle 'soleus'.*slack length.*whole path"):
+        model.with_params(L_u_soleus=0.6)
+    with pytest.raises(ValueError, match="muscle 'vasti'.*width"):
+        model.with_params(W_vasti=1.5)
     with pytest.raises(ValueError, match="d2_heel"):
         model.with_params(d2_heel=-1.0)
     with pytest.raises(ValueError, match="activation0"):

@@ -265,11 +265,28 @@ class MusculoskeletalModel:
             raise ValueError(f"parameter 't_excitation' [s] must be > 0, got {t!r}")
 
     def with_params(self, **values) -> "MusculoskeletalModel":
-        """A copy with skeleton and/or muscle parameters replaced (no new derivation)."""
+        """A copy with skeleton and/or muscle parameters replaced (no new derivation).
+
+        Raises
+        ------
+        ValueError
+            For an unknown or invalid parameter, an excitation node outside
+            [0, 1], or muscle lengths inconsistent with the muscle's path (a
+            tendon slack length ``L_u_<m>`` not shorter than the longest
+            path, :class:`runimpact.muscles.Muscle`); the message names the
+            muscle and parameter.
+        """
         mine = {k: v for k, v in values.items() if k in self.muscle_params}
         rest = {k: v for k, v in values.items() if k not in self.muscle_params}
         sk = self.skeleton.with_params(**rest) if rest else self.skeleton
         mp = {**self.muscle_params, **mine}
+        self._check_params(mp)
+        for m in self.muscles:
+            if any(f"{q}_{m}" in mine for q in ("L_o", "L_u", "W", "F_o")):
+                # the muscle's consistency with its path (raises naming the muscle)
+                mus.Muscle(mus.MuscleParameters(m, mp[f"F_o_{m}"], mp[f"L_o_{m}"], mp[f"L_u_{m}"],
+                                                width=mp[f"W_{m}"]),
+                           path=self.muscles[m].path, scale=self.muscles[m].scale)
         return MusculoskeletalModel(sk, self.muscles, self.paths, self.n_nodes, mp, self.scale, self._cache)
 
     def with_excitations(self, excitations: Mapping[str, object]) -> "MusculoskeletalModel":
