@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
 import pytest
@@ -10,9 +11,26 @@ from runimpact.book import scorecard
 from runimpact.studies import pin_linked as pl
 
 
+def _paper():
+    try:
+        return pl.find_paper()
+    except FileNotFoundError:
+        return None
+
+
+needs_paper = pytest.mark.skipif(
+    _paper() is None,
+    reason=f"the text of Allen, King & Yeadon (2012), {pl.PAPER_FILENAME}, is not in ../shared/seeds/: "
+           "the package's copy of Table 1 cannot be checked against it")
+
+
 @pytest.fixture(scope="module")
 def text():
-    return pl.find_paper().read_text(encoding="utf-8")
+    p = _paper()
+    if p is None:
+        pytest.skip(f"the text of Allen, King & Yeadon (2012), {pl.PAPER_FILENAME}, is not in "
+                    "../shared/seeds/")
+    return p.read_text(encoding="utf-8")
 
 
 @pytest.fixture(scope="module")
@@ -171,22 +189,77 @@ def test_tolerance_is_printed_precision(table):
     assert pl.totals_outcome(table).rtol == 0.0
 
 
-# ------------------------------------------------------------------ the paper's file
+# ------------------------------------------------------------------ the paper's file, the package's copy
+
+
+@needs_paper
+def test_packaged_cells_are_the_papers(text):
+    # The package's copy of Table 1 holds exactly the cells the text prints (strings, lines).
+    assert pl.printed_table1() == pl.parse_table1(text)
+    assert pl.restore_table1(pl.find_paper()) == dataclasses.replace(
+        pl.restore_table1(), source=str(pl.find_paper()))
+
+
+def test_packaged_cells_written_from_the_text(tmp_path):
+    # A copy written from a text (here a constructed one) reads back as its parse.
+    rows = ["hop 20 mm 274 446 333 45 49.8 71.3 44.3"] + [
+        f"{p if c == '20 mm' and p != 'hop' else ''} {c} 1 2 3 4 5 6 {k}.1".strip()
+        for k, (p, c) in enumerate(((p, c) for p in pl.PHASES for c in pl.CONDITIONS)) if k]
+    text = "\n".join(["Some prose.", "Table 1. Scores.",
+                      "phase limit fx (%) fz (%) tx (%) tz (%) mx (%) mz (%) total (%)"] + rows) + "\n"
+    paper = tmp_path / "paper.txt"
+    paper.write_text(text, encoding="utf-8")
+    out = pl.write_printed_table1(tmp_path / "cells.csv", paper)
+    assert pl.printed_table1(out) == pl.parse_table1(text)
+    assert pl.printed_table1(out)[0].cells == ("274", "446", "333", "45", "49.8", "71.3")
+
+
+def test_packaged_cells_refused_when_malformed(tmp_path):
+    good = pl.TABLE1_FILE.read_text(encoding="utf-8").splitlines()
+    with pytest.raises(FileNotFoundError, match="nope.csv"):
+        pl.printed_table1(tmp_path / "nope.csv")
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join([good[0].replace("fx", "fy")] + good[1:]) + "\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="columns"):
+        pl.printed_table1(bad)
+    bad.write_text("\n".join(good[:2] + [good[2].replace("152", "1x2")] + good[3:]) + "\n",
+                   encoding="utf-8")
+    with pytest.raises(ValueError, match="row 3"):
+        pl.printed_table1(bad)
+    bad.write_text("\n".join(good[:-1]) + "\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="phases x conditions"):
+        pl.printed_table1(bad)
+
+
+def test_packaged_cells_are_package_data():
+    import tomllib
+    from pathlib import Path
+    cfg = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text(encoding="utf-8"))
+    globs = cfg["tool"]["setuptools"]["package-data"]["runimpact"]
+    rel = pl.TABLE1_FILE.relative_to(Path(pl.__file__).parents[1]).as_posix()
+    assert any(Path(rel).match(g) for g in globs), (rel, globs)
 
 
 def test_missing_paper(tmp_path, monkeypatch):
     with pytest.raises(FileNotFoundError, match="nope.txt"):
         pl.find_paper(tmp_path / "nope.txt")
+    with pytest.raises(FileNotFoundError, match="nope.txt"):
+        pl.restore_table1(tmp_path / "nope.txt")
     monkeypatch.setenv("RUNIMPACT_TARGETS", str(scorecard.find_targets()))  # targets still found
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
     with pytest.raises(FileNotFoundError, match=re.escape(pl.PAPER_FILENAME)):
         pl.find_paper()
-    with pytest.raises(FileNotFoundError, match=re.escape(pl.PAPER_FILENAME)):
-        pl.restore_table1()
+    # Without the paper's text the study runs on the package's copy of the printed cells.
+    table = pl.restore_table1()
+    assert table.source == str(pl.TABLE1_FILE) and table.unique
+    (e,) = scorecard.compute([pl.TOTALS_ID])
+    assert e.status == "reproduced", e.note
+    # Without that copy either, the scorecard says which file is missing.
+    monkeypatch.setattr(pl, "TABLE1_FILE", tmp_path / "gone.csv")
     (e,) = scorecard.compute([pl.TOTALS_ID])
     assert e.status == scorecard.ERROR
-    assert pl.PAPER_FILENAME in e.note
+    assert "gone.csv" in e.note
 
 
 def test_paper_found_from_shared_folder(tmp_path, monkeypatch, text):

@@ -84,11 +84,17 @@ from ..constants import G as _G
 __all__ = ["PAPER_FILENAME", "TOTALS_ID", "OBJECTIVE_ID", "PHASES", "CONDITIONS", "COMPONENTS",
            "ALTERNATIVE_SCORES", "PrintedRow", "RestoredRow", "RestoredTable", "MisreadingCheck",
            "phase_score", "detect_misreadings",
-           "find_paper", "parse_table1", "placements", "restore_row", "restore_table1",
+           "TABLE1_FILE", "find_paper", "parse_table1", "printed_table1", "write_printed_table1",
+           "placements", "restore_row", "restore_table1",
            "totals_outcome", "table1_arithmetic"]
 
 #: File name of the paper's text, looked for in ``../shared/seeds/``.
 PAPER_FILENAME = "allen-king-yeadon-2012-pin-joints.txt"
+#: Table 1's cells as printed in the paper's text (points lost as there), shipped
+#: with the package so that the chapter runs without the text: written from the
+#: text by :func:`write_printed_table1`, read by :func:`printed_table1`;
+#: ``tests/test_study_pin_linked.py`` checks it against the parse of the text.
+TABLE1_FILE = Path(__file__).with_name("pin_linked_table1.csv")
 #: Scorecard target of the nine recomputed totals (project targets file).
 TOTALS_ID = "akyy12.table1.totals"
 #: Scorecard target of the three condition means (needs simulations; not computed here).
@@ -247,6 +253,88 @@ def parse_table1(text: str) -> tuple[PrintedRow, ...]:
     return tuple(rows)
 
 
+_TABLE1_COLUMNS = ("phase", "condition") + COMPONENTS + ("total", "line")
+
+
+def write_printed_table1(dest: str | os.PathLike = TABLE1_FILE, paper: str | os.PathLike | None = None) -> Path:
+    """Write Table 1's printed cells, parsed from the paper's text, to a CSV file.
+
+    The cells are copied as printed (strings, points possibly lost), with
+    the line of the text each row comes from; nothing is restored or typed.
+
+    Parameters
+    ----------
+    dest : str or path-like, optional
+        Output file (default :data:`TABLE1_FILE`, the package's copy).
+    paper : str or path-like, optional
+        The paper's text file (default: located by :func:`find_paper`).
+
+    Returns
+    -------
+    pathlib.Path
+        ``dest``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the paper's text is not found.
+    ValueError
+        If the text holds no well-formed Table 1.
+    """
+    import csv
+    rows = parse_table1(find_paper(paper).read_text(encoding="utf-8"))
+    dest = Path(dest)
+    with dest.open("w", encoding="utf-8", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(_TABLE1_COLUMNS)
+        for r in rows:
+            w.writerow((r.phase, r.condition) + r.cells + (r.total, r.line))
+    return dest
+
+
+def printed_table1(path: str | os.PathLike | None = None) -> tuple[PrintedRow, ...]:
+    """Table 1's printed cells from the package's copy (:data:`TABLE1_FILE`).
+
+    Parameters
+    ----------
+    path : str or path-like, optional
+        A CSV file written by :func:`write_printed_table1` (default
+        :data:`TABLE1_FILE`).
+
+    Returns
+    -------
+    tuple of PrintedRow
+        The nine rows, as :func:`parse_table1` returns them from the text.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file does not exist.
+    ValueError
+        If its columns, a cell or the rows' layout are not those of Table 1
+        (the message names the file and the row).
+    """
+    import csv
+    p = Path(TABLE1_FILE if path is None else path)
+    if not p.is_file():
+        raise FileNotFoundError(f"Table 1's printed cells (Allen, King & Yeadon 2012) not found: {p}")
+    with p.open(encoding="utf-8", newline="") as f:
+        reader = csv.DictReader(f)
+        if tuple(reader.fieldnames or ()) != _TABLE1_COLUMNS:
+            raise ValueError(f"{p}: columns {reader.fieldnames} are not {list(_TABLE1_COLUMNS)}")
+        rows = []
+        for k, d in enumerate(reader, start=2):
+            cells = tuple(d[c] for c in COMPONENTS)
+            if not all(_CELL.fullmatch(c) for c in cells + (d["total"],)) or not d["line"].isdigit():
+                raise ValueError(f"{p}, row {k}: cells must be printed numbers, got {dict(d)}")
+            rows.append(PrintedRow(d["phase"], d["condition"], cells, d["total"], int(d["line"])))
+    layout = [(ph, c) for ph in PHASES for c in CONDITIONS]
+    found = [(r.phase, r.condition) for r in rows]
+    if found != layout:
+        raise ValueError(f"{p}: rows {found} are not the expected phases x conditions {layout}")
+    return tuple(rows)
+
+
 # ---------------------------------------------------------------------------
 # the restoration rule
 # ---------------------------------------------------------------------------
@@ -366,7 +454,8 @@ class RestoredTable:
     rows : tuple of RestoredRow
         In the printed order (phases x conditions).
     source : str
-        Where the text came from (a path, or ``"<text>"``).
+        Where the printed cells came from: the paper's text file, ``"<text>"``,
+        or the package's copy (:data:`TABLE1_FILE`).
     """
 
     rows: tuple[RestoredRow, ...]
@@ -417,10 +506,15 @@ def restore_table1(path: str | os.PathLike | None = None, *, text: str | None = 
                    score: Callable[..., float] = phase_score) -> RestoredTable:
     """Read Table 1 and restore its decimal points.
 
+    By default the printed cells come from the package's copy
+    (:func:`printed_table1`), so no text of the paper is needed; given
+    ``path`` or ``text``, they are parsed from the paper's text
+    (:func:`parse_table1`).
+
     Parameters
     ----------
     path : str or path-like, optional
-        The paper's text file (default: located by :func:`find_paper`).
+        The paper's text file (:func:`find_paper`).
     text : str, optional
         The paper's text itself (then ``path`` is not used).
     score : callable, optional
@@ -435,14 +529,16 @@ def restore_table1(path: str | os.PathLike | None = None, *, text: str | None = 
     FileNotFoundError
         If the text file is not found (the message names it).
     ValueError
-        If the text holds no well-formed Table 1.
+        If the text (or the package's copy) holds no well-formed Table 1.
     """
-    if text is None:
+    if text is not None:
+        rows, source = parse_table1(text), "<text>"
+    elif path is not None:
         p = find_paper(path)
-        text, source = p.read_text(encoding="utf-8"), str(p)
+        rows, source = parse_table1(p.read_text(encoding="utf-8")), str(p)
     else:
-        source = "<text>"
-    return RestoredTable(tuple(restore_row(r, score) for r in parse_table1(text)), source)
+        rows, source = printed_table1(), str(TABLE1_FILE)
+    return RestoredTable(tuple(restore_row(r, score) for r in rows), source)
 
 
 @dataclass(frozen=True)
@@ -587,7 +683,8 @@ def table1_arithmetic() -> Mapping[str, Outcome]:
     Raises
     ------
     FileNotFoundError
-        If the paper's text is not found (the scorecard shows an error).
+        If the package's copy of the printed cells is missing (the
+        scorecard shows an error).
     """
     return {TOTALS_ID: totals_outcome(restore_table1())}
 
