@@ -21,6 +21,14 @@ What is modelled
   The wobbling mass and the rigid part share the segment's centre of mass
   and split its moment of inertia by mass, so that the rigid model of the
   same body (:meth:`runimpact.planar.PlanarModel.rigid`) is de Leva's.
+  The HAT's wobbling mass is 50 % of the head, arms and trunk (the lumped
+  swing leg stays rigid), at rest at the combined segment's centre of mass.
+- **Foot geometry** (not printed by the paper; stated choices): with de
+  Leva's heel-to-toe-tip length ``L_f``, the ankle centre lies 0.27 ``L_f``
+  (about 70 mm) above the sole and 0.23 ``L_f`` in front of the heel; the
+  MTP point is 0.72 ``L_f`` and the toe point ``L_f`` in front of the
+  heel, all three on the sole; the foot's centre of mass is de Leva's
+  along the sole line, halfway up to the ankle.
 - **Muscles**: the stance leg's eight Hill muscles of
   :mod:`runimpact.muscles` (iliopsoas, rectus femoris, glutei, hamstrings,
   vasti, gastrocnemius, soleus, tibialis anterior) with two states each,
