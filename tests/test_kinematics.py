@@ -561,3 +561,54 @@ def test_rbds008_knee_angle_in_stance(rbds):
         assert 30 < flexion.max() < 50                   # peak in mid-stance
         assert flexion.min() > -5                        # never hyperextended
         assert 0.10 < np.argmax(flexion) / flexion.size < 0.7
+
+
+# ------------------------------------------------------------------ COM velocity from the force impulse
+
+
+def _periodic_step(m=70.0, g=9.81, T=0.35, A=-0.8, B=0.05, C=0.02, n=1051):
+    """GRF of a COM velocity known in closed form, periodic with zero mean over the step:
+    vz = A cos(w t), vx_lab = B cos(w t) + C sin(w t), so F = m (dv/dt + (0, g))."""
+    t = np.linspace(0.0, T, n)
+    w = 2 * np.pi / T
+    fz = m * (g - A * w * np.sin(w * t))
+    fx = m * (-B * w * np.sin(w * t) + C * w * np.cos(w * t))
+    return t, fx, fz
+
+
+def test_impulse_velocity_of_a_known_motion():
+    m, T, speed, A, B = 70.0, 0.35, 3.5, -0.8, 0.05
+    t, fx, fz = _periodic_step(m=m, T=T, A=A, B=B)
+    vx, vz = km.impulse_velocity(t, fx, fz, 0.0, T, m, speed)
+    assert vz == pytest.approx(A, abs=1e-4) and vx == pytest.approx(speed + B, abs=1e-4)
+    # a body weight that is not the mass's (a force plate offset) changes nothing: the mean is removed
+    vx2, vz2 = km.impulse_velocity(t, fx + 30.0, fz + 30.0, 0.0, T, m, speed)
+    assert (vx2, vz2) == pytest.approx((vx, vz), abs=1e-9)
+    # samples outside the step are not used
+    tl = np.concatenate([t - T, t[1:], t[1:] + T])
+    fxl = np.concatenate([fx, fx[1:], fx[1:]]) + np.where(tl < 0, 500.0, 0.0)
+    fzl = np.concatenate([fz, fz[1:], fz[1:]])
+    assert km.impulse_velocity(tl, fxl, fzl, 0.0, T, m, speed) == pytest.approx((vx, vz), abs=1e-9)
+    # a second method: the velocity as a periodic spline of the integrated force, mean removed
+    from scipy.interpolate import make_interp_spline
+    acc = make_interp_spline(t, (fz - fz.mean()) / m, k=3).antiderivative()
+    v = acc(t)
+    assert vz == pytest.approx(v[0] - np.mean(v[:-1]), abs=1e-3)
+
+
+def test_impulse_velocity_refuses_bad_input():
+    t, fx, fz = _periodic_step()
+    with pytest.raises(ValueError, match="mass"):
+        km.impulse_velocity(t, fx, fz, 0.0, 0.35, 0.0, 3.5)
+    with pytest.raises(ValueError, match="force samples"):
+        km.impulse_velocity(t, fx, fz, 0.0, 0.002, 70.0, 3.5)
+    with pytest.raises(ValueError, match="t_next"):
+        km.impulse_velocity(t, fx, fz, 0.3, 0.1, 70.0, 3.5)
+    with pytest.raises(ValueError, match="shapes"):
+        km.impulse_velocity(t, fx[:-1], fz, 0.0, 0.35, 70.0, 3.5)
+    bad = fz.copy()
+    bad[100] = np.nan
+    with pytest.raises(ValueError, match="fz is not finite"):
+        km.impulse_velocity(t, fx, bad, 0.0, 0.35, 70.0, 3.5)
+    with pytest.raises(ValueError, match="speed"):
+        km.impulse_velocity(t, fx, fz, 0.0, 0.35, 70.0, float("nan"))

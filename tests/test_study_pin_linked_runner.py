@@ -177,25 +177,6 @@ def test_held_out_and_tables(runner, stored):
                 best["params"]["com_velocity.x"])
 
 
-def test_impulse_velocity_of_a_known_motion():
-    # a periodic COM velocity with zero mean: vz = A cos(w t), vx_lab = B cos(w t) + C sin(w t)
-    m, g, T, speed = 70.0, 9.81, 0.35, 3.5
-    t = np.linspace(0.0, T, 1051)
-    w = 2 * np.pi / T
-    A, B, C = -0.8, 0.05, 0.02
-    fz = m * (g - A * w * np.sin(w * t))
-    fx = m * (-B * w * np.sin(w * t) + C * w * np.cos(w * t))
-    vx, vz = pl.impulse_velocity(t, fx, fz, 0.0, T, m, speed)
-    assert vz == pytest.approx(A, abs=1e-4) and vx == pytest.approx(speed + B, abs=1e-4)
-    # a body weight that is not the mass's (a force plate offset) changes nothing: the mean is removed
-    vx2, vz2 = pl.impulse_velocity(t, fx + 30.0, fz + 30.0, 0.0, T, m, speed)
-    assert (vx2, vz2) == pytest.approx((vx, vz), abs=1e-9)
-    with pytest.raises(ValueError, match="mass"):
-        pl.impulse_velocity(t, fx, fz, 0.0, T, 0.0, speed)
-    with pytest.raises(ValueError, match="force samples"):
-        pl.impulse_velocity(t, fx, fz, 0.0, 0.002, m, speed)
-
-
 @needs_rbds
 def test_touchdown_velocity_from_the_impulse(runner):
     model, target, initial = pl.runner_stance(runner, 0)

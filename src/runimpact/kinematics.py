@@ -67,6 +67,12 @@ Method
    time base with touchdown at t = 0, each assigned to the foot on the belt,
    with quintic splines of the angles for an angle-driven model.
 
+5. **Whole-body centre of mass** (:func:`impulse_velocity`, force trial
+   only): the COM velocity at a touchdown from the GRF impulse over the step
+   that follows it, the velocity being periodic over a step of steady
+   treadmill running (no trunk or arm markers, so the markers cannot give
+   the whole body's COM).
+
 Data and sampling
 -----------------
 Markers are sampled at 150 Hz and forces at 300 Hz over the same 30 s in
@@ -134,6 +140,7 @@ __all__ = [
     "check_synchronised",
     "StanceKinematics",
     "stance_kinematics",
+    "impulse_velocity",
 ]
 
 SIDES = ("R", "L")
@@ -1244,3 +1251,72 @@ def stance_kinematics(
             )
         )
     return out
+
+
+def impulse_velocity(t, fx, fz, t_on: float, t_next: float, mass: float,
+                     speed: float) -> tuple[float, float]:
+    """The whole body's COM velocity at touchdown from the force impulse of one step.
+
+    Over a step of steady treadmill running (touchdown ``t_on`` to the
+    next touchdown of either foot, ``t_next``) the COM velocity is
+    periodic and its mean is zero in the laboratory: the GRF, less its
+    mean over the step (the body weight and the mean horizontal force the
+    belt balances), divided by the mass, is integrated (trapezoidal rule)
+    for the velocity change, and the constant is set by the zero mean.
+    Forward velocity in the belt frame: the treadmill speed plus the
+    laboratory velocity.
+
+    Parameters
+    ----------
+    t : array_like
+        Time of the force samples [s], increasing.
+    fx, fz : array_like
+        Horizontal (anterior) and vertical GRF [N], filtered, one per
+        sample of ``t``.
+    t_on, t_next : float
+        Touchdown and the next touchdown [s], ``t_next > t_on``.
+    mass : float
+        Body mass, m [kg].
+    speed : float
+        Treadmill (belt) speed [m/s].
+
+    Returns
+    -------
+    (vx, vz) : tuple of float
+        Forward (belt frame) and vertical COM velocity at ``t_on`` [m/s].
+
+    Raises
+    ------
+    ValueError
+        If ``mass`` is not positive, ``t_next`` is not after ``t_on``,
+        ``t``, ``fx`` and ``fz`` differ in shape, the step holds fewer than
+        10 force samples, or a sample in the step is not finite (each
+        message names the argument).
+    """
+    from scipy.integrate import cumulative_trapezoid
+
+    mass = checks.positive("mass", mass)
+    speed = checks.finite("speed", speed)
+    t_on = checks.finite("t_on", t_on)
+    t_next = checks.finite("t_next", t_next)
+    if not t_next > t_on:
+        raise ValueError(f"t_next must be after t_on [s], got t_on={t_on!r}, t_next={t_next!r}")
+    t = np.asarray(t, dtype=float)
+    fx = np.asarray(fx, dtype=float)
+    fz = np.asarray(fz, dtype=float)
+    if t.ndim != 1 or fx.shape != t.shape or fz.shape != t.shape:
+        raise ValueError(f"t, fx and fz must be 1-D of one length, got shapes {t.shape}, "
+                         f"{fx.shape}, {fz.shape}")
+    i = (t >= t_on) & (t <= t_next)
+    if i.sum() < 10:
+        raise ValueError(f"the step {t_on:.3f}-{t_next:.3f} s holds {int(i.sum())} force samples "
+                         f"(at least 10 needed)")
+    tt = t[i]
+    out = []
+    for name, f in (("fx", fx[i]), ("fz", fz[i])):
+        if not np.all(np.isfinite(f)):
+            raise ValueError(f"{name} is not finite in the step {t_on:.3f}-{t_next:.3f} s")
+        v = cumulative_trapezoid((f - f.mean()) / mass, tt, initial=0.0)
+        v -= np.trapezoid(v, tt) / (tt[-1] - tt[0])
+        out.append(float(v[0]))
+    return speed + out[0], out[1]

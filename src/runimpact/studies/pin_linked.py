@@ -75,6 +75,7 @@ import numpy as _np
 from .. import anthropometry as _an
 from .. import contact as _ct
 from .. import fit as _fit
+from .. import kinematics as _km
 from .. import matching as _mt
 from .. import planar as _pl
 from ..matching import phase_score
@@ -1821,7 +1822,7 @@ __all__ += ["ORDERING_ID", "INTERNAL_LOADING_ID", "EXPERIMENT_FILE", "StanceDesi
 #   the rate being fitted within :data:`VELOCITY_SPREAD`; the measured HAT
 #   angle is the target's ``trunk_angle`` (check only, not in the score);
 # - the touchdown COM velocity is measured by the force impulse
-#   (:func:`impulse_velocity`: the step's GRF integrated for the whole
+#   (:func:`runimpact.kinematics.impulse_velocity`: the step's GRF integrated for the whole
 #   body's COM velocity, periodic over the step), in the belt frame, and
 #   fitted within :data:`RUNNER_VELOCITY_SPREAD` of it (the pelvis
 #   velocity, the first reading, is kept in the stored initial conditions
@@ -1932,7 +1933,6 @@ def runner_from_trials(static, markers, forces, info, *, side: str = "R", max_ga
     steps : sequence of runimpact.data.Step, optional
         Default :func:`runimpact.data.stances` of ``forces``.
     """
-    from .. import kinematics as _km
     cal = _km.calibrate(static)
     kin = _km.track(markers, cal, max_gap=max_gap)
     with _warnings.catch_warnings():
@@ -2045,57 +2045,6 @@ def _lowpassed_forces(forces):
     return _np.asarray(forces.t, dtype=float), fx, fz
 
 
-def impulse_velocity(t, fx, fz, t_on: float, t_next: float, mass: float, speed: float) -> tuple[float, float]:
-    """The whole body's COM velocity at touchdown from the force impulse of one step.
-
-    Over a step of steady treadmill running (touchdown ``t_on`` to the
-    next touchdown of either foot, ``t_next``) the COM velocity is
-    periodic and its mean is zero in the laboratory: the GRF, less its
-    mean over the step (the body weight and the mean horizontal force the
-    belt balances), is integrated for the velocity change, and the
-    constant is set by the zero mean.  Forward velocity in the belt frame:
-    the treadmill speed plus the laboratory velocity.
-
-    Parameters
-    ----------
-    t : array_like
-        Time of the force samples [s].
-    fx, fz : array_like
-        Horizontal (anterior) and vertical GRF [N], filtered.
-    t_on, t_next : float
-        Touchdown and the next touchdown [s].
-    mass : float
-        Body mass [kg].
-    speed : float
-        Treadmill speed [m/s].
-
-    Returns
-    -------
-    (vx, vz) : tuple of float
-        Forward (belt frame) and vertical COM velocity at ``t_on`` [m/s].
-
-    Raises
-    ------
-    ValueError
-        If the step holds fewer than 10 force samples or ``mass`` is not positive.
-    """
-    from scipy.integrate import cumulative_trapezoid
-    if not mass > 0:
-        raise ValueError(f"mass must be positive [kg], got {mass!r}")
-    t = _np.asarray(t, dtype=float)
-    i = (t >= t_on) & (t <= t_next)
-    if i.sum() < 10:
-        raise ValueError(f"the step {t_on:.3f}-{t_next:.3f} s holds {int(i.sum())} force samples "
-                         f"(at least 10 needed)")
-    tt = t[i]
-    out = []
-    for f in (_np.asarray(fx, dtype=float)[i], _np.asarray(fz, dtype=float)[i]):
-        v = cumulative_trapezoid((f - f.mean()) / mass, tt, initial=0.0)
-        v -= _np.trapezoid(v, tt) / (tt[-1] - tt[0])
-        out.append(float(v[0]))
-    return float(speed) + out[0], out[1]
-
-
 def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *, _filtered=None):
     """Stance ``k`` of the runner's foot: the driven model, the target and the initial conditions.
 
@@ -2108,7 +2057,7 @@ def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *
         The stance's filtered GRF on a 1 ms grid, with the measured HAT angle.
     initial : dict
         ``q0`` (HAT angle), ``u0`` (HAT rate), ``com_velocity`` (force
-        impulse, belt frame: :func:`impulse_velocity`), ``touchdown=True``,
+        impulse, belt frame: :func:`runimpact.kinematics.impulse_velocity`), ``touchdown=True``,
         and ``pelvis_velocity`` (the pelvis markers', for comparison) [m, rad, m/s, rad/s].
 
     Raises
@@ -2135,7 +2084,7 @@ def runner_stance(runner: Runner, k: int, body: _pl.PlanarModel | None = None, *
     vz = float(make_interp_spline(st.t, pel[:, 1], k=5)(0.0, 1))
     if st.step.flight_time is None:
         raise ValueError(f"stance {k} is the trial's last: no next touchdown for the force impulse")
-    v_imp = impulse_velocity(t, fx, fz, st.t_on, st.t_on + st.contact_time + st.step.flight_time,
+    v_imp = _km.impulse_velocity(t, fx, fz, st.t_on, st.t_on + st.contact_time + st.step.flight_time,
                              runner.mass, runner.speed)
     initial = {"q0": {"x": 0.0, "z": 1.0, "angle": float(hs(0.0))}, "u0": {"angle": float(hs(0.0, 1))},
                "com_velocity": v_imp, "touchdown": True, "pelvis_velocity": (vx, vz)}
@@ -2964,7 +2913,7 @@ __all__ += ["COMPRESSION_ID", "RUNNER_FILE", "RUNNER", "RUNNER_SPLIT", "RUNNER_S
             "runner_fits", "evaluate_params", "held_out_evaluation", "held_out_fits",
             "RUNNER_VELOCITY_SPREAD", "RUNNER_HELD_OUT_SETTINGS", "runner_tables", "runner_summary",
             "runner_reduced_check", "runner_study", "RUNNER_FOOT_BOUNDS", "RUNNER_WOBBLING_BOUNDS",
-            "RUNNER_SETS", "impulse_velocity", "velocity_correction", "JOINTS", "row_simulation",
+            "RUNNER_SETS", "velocity_correction", "JOINTS", "row_simulation",
             "joint_load_difference", "runner_joint_loads", "verified_runner_fits", "RUNNER_CLAIM_MODEL",
             "runner_ordering_decision", "runner_internal_loading_decision", "designed_joint_loads",
             "runner_claims", "runner_outcomes", "combine_claims", "claims"]
