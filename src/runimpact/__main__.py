@@ -1,9 +1,16 @@
-"""Command line of runimpact: ``python -m runimpact scorecard [--json] [--ids ...] [--targets PATH]``.
+"""Command line of runimpact.
 
-Exit status: 0 when the scorecard was made and no study failed; 1 when a
-study raised (its entries have status ``error``; the scorecard is still
-printed and the tracebacks go to standard error); 2 for a usage error, an
-unknown target id or a missing targets file.
+``python -m runimpact scorecard [--json] [--ids ...] [--targets PATH]``
+    Exit status: 0 when the scorecard was made and no study failed; 1 when a
+    study raised (its entries have status ``error``; the scorecard is still
+    printed and the tracebacks go to standard error); 2 for a usage error,
+    an unknown target id or a missing targets file.
+``python -m runimpact download-data [--dest DIR]``
+    Download the RBDS trials the book reads (:func:`runimpact.data.download`:
+    from the data set's figshare record, checked against its MD5 checksums,
+    cached) and print the directory.  Exit status: 0 when every file is
+    there; 2 for a usage error, a record that cannot be read or a file that
+    fails its checksum (the message says which).
 """
 
 from __future__ import annotations
@@ -30,7 +37,40 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--targets", metavar="PATH",
                     help="targets CSV (default: $RUNIMPACT_TARGETS, else "
                          "../shared/reproduction-targets.csv searched upward)")
+    dl = sub.add_parser(
+        "download-data", help="download the RBDS trials the book reads",
+        description="Download the RBDS trials the book's chapters read from the data set's "
+                    "figshare record (each checked against the record's MD5 checksum; files "
+                    "already there are not fetched again), and write subjects.csv.")
+    dl.add_argument("--dest", metavar="DIR",
+                    help="directory for the files (default: $RUNIMPACT_DATA, else the user's "
+                         "cache, e.g. ~/.cache/runimpact/rbds, where the library finds them)")
+    dl.add_argument("--api", metavar="URL", default=None,
+                    help="figshare API address (default: the public figshare API)")
+    dl.add_argument("--progress", action="store_true", help="show a progress bar (needs tqdm)")
     return parser
+
+
+def _download_data(args) -> int:
+    from . import data
+
+    kwargs = {"path": args.dest, "progress": args.progress}
+    if args.api:
+        kwargs["api"] = args.api
+    try:
+        dest = data.download(**kwargs)
+    except (data.DataNotFoundError, ValueError, OSError) as exc:
+        print(f"runimpact download-data: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"RBDS files in {dest}: {', '.join(data.BOOK_FILES)}, subjects.csv")
+    try:
+        found = data.data_dir()
+    except data.DataNotFoundError:
+        found = None
+    if found != dest:
+        where = "finds no data directory" if found is None else f"reads {found}"
+        print(f"the library {where}: set {data.ENV_VAR}={dest} for it to read these files")
+    return 0
 
 
 def _scorecard(args) -> int:
@@ -77,6 +117,8 @@ def main(argv: list[str] | None = None) -> int:
                         format="%(levelname)s %(name)s: %(message)s")
     if args.command == "scorecard":
         return _scorecard(args)
+    if args.command == "download-data":
+        return _download_data(args)
     raise AssertionError(f"unhandled command {args.command!r}")  # argparse requires one
 
 
