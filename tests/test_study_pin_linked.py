@@ -248,6 +248,9 @@ def test_missing_paper(tmp_path, monkeypatch):
     monkeypatch.setenv("RUNIMPACT_TARGETS", str(scorecard.find_targets()))  # targets still found
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
+    # The search goes up every parent (a ../shared beside the temporary directory would
+    # be found): no shared folder anywhere here.
+    monkeypatch.setattr(pl, "find_shared", lambda *parts: (None, [str(tmp_path.joinpath(*parts))]))
     with pytest.raises(FileNotFoundError, match=re.escape(pl.PAPER_FILENAME)):
         pl.find_paper()
     # Without the paper's text the study runs on the package's copy of the printed cells.
