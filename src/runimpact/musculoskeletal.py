@@ -766,7 +766,7 @@ def simulate(model: MusculoskeletalModel, t_end: float, *, q0=None, u0=None, com
             raise ValueError(f"parameter {label!r} must be > 0, got {v!r}")
     if dt > t_end:
         raise ValueError(f"dt ({dt} s) must not exceed t_end ({t_end} s)")
-    model.skeleton._check_time(float(t_end))
+    model.skeleton.check_time(float(t_end))
     c = model.compiled()
     p = model.parameter_vector()
     y0 = model.initial_state(q0, u0, com_velocity, touchdown, activation0, cc_start)
@@ -785,7 +785,7 @@ def simulate(model: MusculoskeletalModel, t_end: float, *, q0=None, u0=None, com
         i = int(np.flatnonzero(bad)[0])
         raise pl.PlanarSimulationError(f"simulation of {name!r}: the outputs are not finite at "
                                        f"t = {t[i]:.6g} s", status=-3, t_reached=float(t[i]))
-    result = pl._result(model.skeleton, c, t, y, outs, status, nfev)
+    result = pl.result(model.skeleton, c, t, y, outs, status, nfev)
     O = result.outputs
     ms = list(model.muscles)
     return MusculoskeletalResult(

@@ -125,6 +125,7 @@ from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES, RunStatus
 from .models import Parameter
 
 __all__ = [
+    "result",
     "Spline",
     "Segment",
     "RotationalSpringDamper",
@@ -1335,7 +1336,7 @@ class PlanarModel:
             raise ValueError("parameters 'com_velocity' and 'touchdown' need a free base "
                              "(Base(fixed=False))")
         p = self.parameter_vector()
-        self._check_time(0.0)
+        self.check_time(0.0)
         if touchdown and not self.contacts:
             raise ValueError("parameter 'touchdown' needs contact points")
         vel = None
@@ -1354,7 +1355,14 @@ class PlanarModel:
         c.evaluate(Y, p, outs, dy)
         return outs[0]
 
-    def _check_time(self, t_end: float):
+    def check_time(self, t_end: float):
+        """Refuse a run to ``t_end`` [s] that leaves a driving spline's time range.
+
+        Raises
+        ------
+        ValueError
+            Naming the joint or element whose spline does not cover [0, t_end].
+        """
         for owner, sp in self.splines:
             tol = 1e-9 * (sp.t_max - sp.t_min)
             if sp.t_min > tol or sp.t_max < t_end - tol:
@@ -1938,7 +1946,7 @@ def simulate(model: PlanarModel, t_end: float, *, q0=None, u0=None, com_velocity
     if params:
         model = model.with_params(**params)
     _settings(t_end, dt, rtol, atol, h_max)
-    model._check_time(float(t_end))
+    model.check_time(float(t_end))
     c = model.compiled()
     p = model.parameter_vector()
     y0 = model.initial_state(q0, u0, com_velocity, touchdown)
@@ -1965,10 +1973,30 @@ def simulate(model: PlanarModel, t_end: float, *, q0=None, u0=None, com_velocity
             f"ground reaction force: its largest value at the integrator's steps is {peak[0]:.6g} N "
             f"at t = {peak[1]:.6g} s, the output's largest is {np.max(grf):.6g} N. Reduce dt.",
             status=-5, t_reached=float(t[-1]))
-    return _result(model, c, t, y, outs, status, nfev)
+    return result(model, c, t, y, outs, status, nfev)
 
 
-def _result(model, c, t, y, outs, status, nfev) -> PlanarResult:
+def result(model, c, t, y, outs, status, nfev) -> PlanarResult:
+    """A :class:`PlanarResult` from a compiled run's raw arrays.
+
+    For modules that extend a planar model's derived system (extra states or
+    outputs) and integrate it themselves, e.g. :mod:`runimpact.musculoskeletal`.
+
+    Parameters
+    ----------
+    model : PlanarModel
+        The model whose coordinates the states begin with.
+    c : codegen.MassMatrixSystem
+        The compiled system (its ``output_names`` name the columns of ``outs``).
+    t : ndarray, shape (n,)
+        Time [s].
+    y : ndarray, shape (n, n_states)
+        States (coordinates, then speeds, then any extra states) in SI units.
+    outs : ndarray, shape (n, n_outputs)
+        The system's outputs at ``t``.
+    status, nfev : int
+        The integrator's status and number of right-hand-side evaluations.
+    """
     O = {name: outs[:, i] for i, name in enumerate(c.output_names)}
     names = model.coordinate_names
     n = len(names)
@@ -2363,7 +2391,7 @@ def sweep(model: PlanarModel, params: Mapping[str, object] | None = None, t_end:
         raise ValueError(f"errors must be one of {_ERRORS}, got {errors!r}")
     if not isinstance(max_steps, (int, np.integer)) or isinstance(max_steps, bool) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
-    model._check_time(float(t_end))
+    model.check_time(float(t_end))
     params = dict(params or {})
     known = {p.name: p for p in model.parameters}
     for k in params:
