@@ -2,15 +2,17 @@
 
 A small Sphinx project (myst-nb, sphinx-exercise, sphinx-togglebutton and the
 book's extension) with one notebook in the book's exercise form is built
-twice, normally and as the teacher's build (``RUNIMPACT_NO_SOLUTIONS=1``).
-It checks that
+twice, normally and as the teacher's build (``RUNIMPACT_NO_SOLUTIONS=1``),
+with no warning.  It checks that
 
 * the solution's prose, code *and output* sit inside the collapsed solution
   (a ``dropdown`` admonition), the check's output outside it;
 * the teacher's build removes all of the solution and keeps the exercise;
 * every notebook page carries the "Download and run this chapter" note, and
   the notebook it links to (and the page source the download button serves)
-  holds no solution.
+  holds no solution;
+* a figure cell's caption and name go to its image alone, not to a table the
+  same cell displays, so ``{numref}`` resolves.
 
 About 20 s (two builds that execute a three-line notebook).
 """
@@ -58,6 +60,14 @@ def _chapter() -> nbformat.NotebookNode:
         md("::::{solution-end}\n::::"),
         code("from runimpact.book.exercises import check\n"
              "check('tc', tc, 0.235, unit='s', atol=1e-6)"),
+        md("## A figure\n\n{numref}`fig-ch-curve` shows a curve; the table above it comes from the "
+           "same cell."),
+        code("import matplotlib.pyplot as plt\n"
+             "from IPython.display import Markdown, display\n"
+             "display(Markdown('| a | b |\\n|---|---|\\n| 1 | 2 |'))\n"
+             "fig, ax = plt.subplots(figsize=(3, 2))\nax.plot([0, 1], [0, 1])\ndisplay(fig)\nplt.close(fig)",
+             metadata={"mystnb": {"figure": {"caption": "FIGURE-CAPTION", "name": "fig-ch-curve"},
+                                  "image": {"alt": "a straight line"}}}),
         md("## Summary\n\nDone."),
     ]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
@@ -79,6 +89,7 @@ def builds(tmp_path_factory):
         proc = subprocess.run([str(sphinx), "-q", "-E", "-b", "html", str(src), str(dest)],
                               env=env, capture_output=True, text=True, timeout=600)
         assert proc.returncode == 0, proc.stderr[-3000:]
+        assert ": WARNING:" not in proc.stderr, proc.stderr[-3000:]
         out[kind] = dest
     return out
 
@@ -130,3 +141,15 @@ def test_download_note_and_student_notebook(builds):
         assert "Compute the contact time" in text and "tc = None" in text and "check('tc'" in text
     # The index page (Markdown) gets no note.
     assert "Download and run this chapter" not in (html / "index.html").read_text(encoding="utf-8")
+
+
+def test_figure_options_go_to_the_image_only(builds):
+    """A figure cell that also shows a table: one figure, its number resolved, the table outside."""
+    page = _main((builds["normal"] / "ch.html").read_text(encoding="utf-8"))
+    figures = re.findall(r'<figure[^>]*id="fig-ch-curve"', page)
+    assert len(figures) == 1, figures
+    assert page.count("FIGURE-CAPTION") == 1
+    assert re.search(r'href="#fig-ch-curve"[^>]*>.*?Fig\. 1', page, re.S), "numref not resolved"
+    fig = page[page.index('id="fig-ch-curve"'):]
+    fig = fig[:fig.index("</figure>")]
+    assert "<img" in fig and "a straight line" in fig and "<table" not in fig

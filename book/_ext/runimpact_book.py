@@ -356,7 +356,48 @@ def _on_builder_inited(app: Sphinx) -> None:
             )
 
 
+
+def _figure_options_on_images_only() -> None:
+    """Give a code cell's ``mystnb.figure`` options (caption, name) to its image output only.
+
+    myst-nb wraps *every* display output of a cell with figure metadata in a
+    figure with the cell's name and caption, so a figure cell that also shows
+    a table, or glues a number, gets the same target twice ("Duplicate
+    explicit target name") and its ``{numref}`` breaks.  The figure belongs
+    to the image: each output is rendered on its own, with the figure options
+    only where the output holds an image (stream and error outputs are not
+    wrapped by myst-nb anyway).  Two images in one figure cell still give the
+    duplicate-target warning, as they should.
+    """
+    from myst_nb.sphinx_ import SphinxNbRenderer
+
+    original = SphinxNbRenderer._render_nb_cell_code_outputs
+    if getattr(original, "_runimpact_images_only", False):
+        return
+
+    def render(self, token, outputs):
+        meta = token.meta.get("metadata") or {}
+        cell_opts = meta.get("mystnb")
+        if not (isinstance(cell_opts, dict) and "figure" in cell_opts):
+            return original(self, token, outputs)
+        plain = dict(meta)
+        plain["mystnb"] = {k: v for k, v in cell_opts.items() if k != "figure"}
+        try:
+            for output in outputs:
+                data = output.get("data", {}) if output.get("output_type") in (
+                    "display_data", "execute_result") else {}
+                image = any(str(k).startswith("image/") for k in data)
+                token.meta["metadata"] = meta if image else plain
+                original(self, token, [output])
+        finally:
+            token.meta["metadata"] = meta
+
+    render._runimpact_images_only = True
+    SphinxNbRenderer._render_nb_cell_code_outputs = render
+
+
 def setup(app: Sphinx) -> dict:
+    _figure_options_on_images_only()
     app.add_config_value("runimpact_solutions", _solutions_default(), "env", [bool])
     app.add_config_value("runimpact_wheel", _wheel_enabled(), "env", [bool])
     app.connect("doctree-read", _insert_run_note)
