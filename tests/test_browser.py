@@ -457,14 +457,15 @@ def test_explorer_output_works_as_jupyterlab_renders_a_saved_notebook(browser, s
     """The explorer is one HTML output: no widget model to lose ("model not
     found"), so a reopened notebook (its saved outputs rendered again, no
     kernel) shows a working explorer, and so does a second output."""
-    html = sim_explorer.to_html()            # as a notebook cell outputs it (scripts inline)
+    # as a notebook cell outputs it: scripts inline (a live kernel has no RUNIMPACT_EXPLORER_JS)
+    html = sim_explorer.to_html(inline_js=True)
     for _reopen in range(2):
         p = _Page(browser, sim_url)
         page = p.page
         page.goto("about:blank")                 # nothing loaded: no script, no kernel
         assert page.evaluate("() => window.runimpactExplorer === undefined")
         page.evaluate(_JUPYTERLAB_RENDER, html)
-        page.evaluate(_JUPYTERLAB_RENDER, sim_explorer.to_html())
+        page.evaluate(_JUPYTERLAB_RENDER, sim_explorer.to_html(inline_js=True))
         page.wait_for_function(
             "() => document.querySelectorAll(\"div.rie-root[data-rie-mounted='1']\").length == 2")
         for k in range(2):
