@@ -40,7 +40,8 @@ import numba
 import numpy as np
 from numba import types
 
-__all__ = ["dopri5", "evaluate", "sweep_kernel", "STATUS_MESSAGES", "RunStatus", "MAX_EVENTS",
+__all__ = ["dopri5", "evaluate", "sweep_kernel", "sweep_measures", "sweep_measures_serial",
+           "measure_run", "curve_measures", "MEASURES", "STATUS_MESSAGES", "RunStatus", "MAX_EVENTS",
            "PEAK_RESOLUTION", "RHS_SIGNATURE", "GRF_SIGNATURE", "OUTPUTS_SIGNATURE"]
 
 # The generated functions are compiled with these signatures and passed to
@@ -168,16 +169,30 @@ def _norm(x):
     return np.sqrt(np.mean(x * x))
 
 
-@_jit()
-def _dense(y, K, h, theta, out):
-    """y(t + theta h) from the stages K (7 x n) of the step [t, t + h]."""
-    n = y.shape[0]
-    th1, th2, th3, th4 = theta, theta * theta, theta ** 3, theta ** 4
+@_jit(inline="always")
+def _dense_coefficients(K, Q):
+    """Polynomial coefficients ``Q`` (4 x n) of the dense output of one step.
+
+    ``y(t + theta h) = y + h theta (Q0 + theta (Q1 + theta (Q2 + theta Q3)))``
+    with ``Qk = sum_i K_i P[i, k]`` (the fourth-order interpolant of
+    ``solve_ivp``'s ``RK45``): computed once per step, so that each output
+    row costs ``4 n`` multiply-adds, not ``28 n``.
+    """
+    n = K.shape[1]
     for j in range(n):
-        s = 0.0
-        for i in range(7):
-            s += K[i, j] * (_P[i, 0] * th1 + _P[i, 1] * th2 + _P[i, 2] * th3 + _P[i, 3] * th4)
-        out[j] = y[j] + h * s
+        for k in range(4):
+            s = 0.0
+            for i in range(7):
+                s += K[i, j] * _P[i, k]
+            Q[k, j] = s
+
+
+@_jit(inline="always")
+def _dense(y, Q, h, theta, out):
+    """y(t + theta h) from the dense-output coefficients ``Q`` of the step [t, t + h]."""
+    for j in range(y.shape[0]):
+        out[j] = y[j] + h * (theta * (Q[0, j] + theta * (Q[1, j] + theta * (Q[2, j]
+                                                                           + theta * Q[3, j]))))
 
 
 @_jit()
@@ -191,72 +206,62 @@ def _grow(t_out, y_out, used, limit):
     return t2, y2
 
 
-@_jit(_DOPRI5_SIGNATURE, error_model="numpy")
-def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at_takeoff):
-    """Integrate ``dy/dt = rhs(t, y)`` from 0 to ``t_end``.
+_CORE_SIGNATURE = types.Tuple((_vec, _mat, types.int64, types.int64, _vec, _vec, types.int64))(
+    _RHS, _GRF, _vec, _vec, types.float64, types.float64, types.float64, types.float64,
+    types.float64, types.int64, types.boolean, types.boolean, _vec, types.int64, _vec, _vec)
 
-    Parameters
-    ----------
-    rhs : compiled function ``rhs(t, y, p, dy)``
-    grf : compiled function ``grf(y, p)`` -> vertical GRF [N]
-    y0 : ndarray
-        Initial state (SI units).
-    p : ndarray
-        Parameter vector (SI units).
-    t_end : float
-        End time [s].
-    dt_out : float
-        Output interval [s] (dense output on a uniform grid).
-    rtol, atol : float
-        Relative and absolute tolerances, as in ``solve_ivp``.
-    h_max : float
-        Largest step [s].
-    max_steps : int
-        Largest number of accepted plus rejected steps.
-    stop_at_takeoff : bool
-        Stop when the GRF returns to zero after contact, at the crossing
-        located on the dense output (last output row).
 
-    Returns
-    -------
-    t_out : ndarray (m,)
-    y_out : ndarray (m, n)
-    status : int
-    nfev : int
-        Right-hand-side evaluations.
-    takeoffs : ndarray (k,)
-        Take-off times [s] (GRF falling to zero after contact), located by
-        bisection on the dense output; at most :data:`MAX_EVENTS`.
-    peak : ndarray (2,)
-        Largest GRF at the ends of the accepted steps [N] and its time [s]
-        (``[0, 0]`` without contact).
+@_jit(_CORE_SIGNATURE, error_model="numpy")
+def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at_takeoff,
+                 store, g_out, acc_col, a_out, y_max):
+    """The integrator of :func:`dopri5`, storing the states or only what is read from them.
+
+    With ``store`` the states on the grid (and the take-off and end rows)
+    are returned, as :func:`dopri5` does.  Without it nothing grows: at
+    every grid row ``i`` the GRF goes to ``g_out[i]``, with ``acc_col >= 0``
+    the state derivative ``acc_col`` (``rhs(0, y, p)``, as :func:`evaluate`
+    computes it) to ``a_out[i]``, and ``y_max`` receives the largest value
+    of every state component over the grid rows (it must start at
+    ``-inf``).  Both modes take the same steps and evaluate the same dense
+    output, so their grid states are the same numbers.  The last returned
+    value is the number of rows written (states or grid rows).
     """
     n = y0.shape[0]
     n_out = int(np.floor(t_end / dt_out + 1e-9)) + 2
     max_rows = max(1024, MAX_OUTPUT_BYTES // (8 * (n + 1)))
-    cap = min(n_out, 1024)
+    cap = min(n_out, 1024) if store else 1
     t_out = np.empty(cap)
     y_out = np.empty((cap, n))
     ev = np.empty(MAX_EVENTS)
     n_ev = 0
     peak = np.zeros(2)
     K = np.empty((7, n))
+    Q = np.empty((4, n))
     y = y0.copy()
     y_new = np.empty(n)
     y_tmp = np.empty(n)
+    y_g = np.empty(n)
+    d_g = np.empty(n)
     err = np.empty(n)
     scale = np.empty(n)
     t = 0.0
     t_out[0] = 0.0
     y_out[0] = y
+    if not store:
+        g_out[0] = grf(y, p)
+        if acc_col >= 0:
+            rhs(0.0, y, p, d_g)
+            a_out[0] = d_g[acc_col]
+        for j in range(n):
+            y_max[j] = max(y_max[j], y[j])     # branch-free: a branch here costs 3x
     for j in range(n):
         if not np.isfinite(y[j]):
-            return t_out[:1].copy(), y_out[:1].copy(), -3, 0, ev[:0].copy(), peak
+            return t_out[:1].copy(), y_out[:1].copy(), -3, 0, ev[:0].copy(), peak, 1
     rhs(t, y, p, K[0])
     nfev = 1
     for j in range(n):
         if not np.isfinite(K[0, j]):
-            return t_out[:1].copy(), y_out[:1].copy(), -3, nfev, ev[:0].copy(), peak
+            return t_out[:1].copy(), y_out[:1].copy(), -3, nfev, ev[:0].copy(), peak, 1
     # Initial step (Hairer, Norsett & Wanner, as solve_ivp's select_initial_step).
     for j in range(n):
         scale[j] = atol + abs(y[j]) * rtol
@@ -265,7 +270,7 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_end)
     if not (h0 > 0.0 and np.isfinite(h0)):
-        return t_out[:1].copy(), y_out[:1].copy(), -4, nfev, ev[:0].copy(), peak
+        return t_out[:1].copy(), y_out[:1].copy(), -4, nfev, ev[:0].copy(), peak, 1
     for j in range(n):
         y_tmp[j] = y[j] + h0 * K[0, j]
     rhs(t + h0, y_tmp, p, K[1])
@@ -277,7 +282,7 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
         h1 = (0.01 / max(d1, d2)) ** (1 / 5)
     h = min(100 * h0, h1, h_max)
     if not (h > 0.0 and np.isfinite(h)):
-        return t_out[:1].copy(), y_out[:1].copy(), -4, nfev, ev[:0].copy(), peak
+        return t_out[:1].copy(), y_out[:1].copy(), -4, nfev, ev[:0].copy(), peak, 1
 
     i_out = 1
     next_out = dt_out
@@ -329,7 +334,12 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
                 continue
             status = -3
             break
-        en = _norm(err / scale)
+        # RMS norm of err / scale (as np.sqrt(np.mean(...)), without an array).
+        en = 0.0
+        for j in range(n):
+            q = err[j] / scale[j]
+            en += q * q
+        en = np.sqrt(en / n)
         if not np.isfinite(en):
             h *= 0.25
             rejected = True
@@ -347,11 +357,14 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
         stop = False
         t_stop = t_new
         hi = 1.0
+        have_q = False
         if in_contact and f_new <= 0.0:
+            _dense_coefficients(K, Q)
+            have_q = True
             lo, hi = 0.0, 1.0
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
-                _dense(y, K, h, mid, y_tmp)
+                _dense(y, Q, h, mid, y_tmp)
                 if grf(y_tmp, p) > 0.0:
                     lo = mid
                 else:
@@ -367,27 +380,39 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
         t_lim = t_stop if stop else t_new
         full = False
         while next_out <= t_lim + 1e-12 * dt_out and i_out < n_out - 1:
-            if i_out + 1 >= t_out.shape[0]:
-                if t_out.shape[0] >= max_rows:
-                    full = True
-                    break
-                t_out, y_out = _grow(t_out, y_out, i_out, min(n_out, max_rows))
+            if not have_q:
+                _dense_coefficients(K, Q)
+                have_q = True
             theta = (next_out - t) / h
             if theta > 1.0:
                 theta = 1.0
-            t_out[i_out] = next_out
-            _dense(y, K, h, theta, y_out[i_out])
+            if store:
+                if i_out + 1 >= t_out.shape[0]:
+                    if t_out.shape[0] >= max_rows:
+                        full = True
+                        break
+                    t_out, y_out = _grow(t_out, y_out, i_out, min(n_out, max_rows))
+                t_out[i_out] = next_out
+                _dense(y, Q, h, theta, y_out[i_out])
+            else:
+                _dense(y, Q, h, theta, y_g)
+                g_out[i_out] = grf(y_g, p)
+                if acc_col >= 0:
+                    rhs(0.0, y_g, p, d_g)
+                    a_out[i_out] = d_g[acc_col]
+                for j in range(n):
+                    y_max[j] = max(y_max[j], y_g[j])
             i_out += 1
             next_out = i_out * dt_out
         if full:
             status = -6
             break
         if stop:
-            if t_out[i_out - 1] < t_stop:
+            if store and t_out[i_out - 1] < t_stop:
                 if i_out >= t_out.shape[0]:
                     t_out, y_out = _grow(t_out, y_out, i_out, n_out)
                 t_out[i_out] = t_stop
-                _dense(y, K, h, hi, y_out[i_out])   # the state the bisection found
+                _dense(y, Q, h, hi, y_out[i_out])   # the state the bisection found
                 i_out += 1
             status = 1
             break
@@ -403,13 +428,61 @@ def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at
             factor = min(1.0, factor)
         rejected = False
         h = min(h * factor, h_max)
-    if status == 0 and t_out[i_out - 1] < t - 1e-12:
+    if store and status == 0 and t_out[i_out - 1] < t - 1e-12:
         if i_out >= t_out.shape[0]:
             t_out, y_out = _grow(t_out, y_out, i_out, n_out)
         t_out[i_out] = t
         y_out[i_out] = y
         i_out += 1
-    return t_out[:i_out].copy(), y_out[:i_out].copy(), status, nfev, ev[:n_ev].copy(), peak
+    rows = min(i_out, t_out.shape[0])
+    return t_out[:rows].copy(), y_out[:rows].copy(), status, nfev, ev[:n_ev].copy(), peak, i_out
+
+
+@_jit(_DOPRI5_SIGNATURE, error_model="numpy")
+def dopri5(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at_takeoff):
+    """Integrate ``dy/dt = rhs(t, y)`` from 0 to ``t_end``.
+
+    Parameters
+    ----------
+    rhs : compiled function ``rhs(t, y, p, dy)``
+    grf : compiled function ``grf(y, p)`` -> vertical GRF [N]
+    y0 : ndarray
+        Initial state (SI units).
+    p : ndarray
+        Parameter vector (SI units).
+    t_end : float
+        End time [s].
+    dt_out : float
+        Output interval [s] (dense output on a uniform grid).
+    rtol, atol : float
+        Relative and absolute tolerances, as in ``solve_ivp``.
+    h_max : float
+        Largest step [s].
+    max_steps : int
+        Largest number of accepted plus rejected steps.
+    stop_at_takeoff : bool
+        Stop when the GRF returns to zero after contact, at the crossing
+        located on the dense output (last output row).
+
+    Returns
+    -------
+    t_out : ndarray (m,)
+    y_out : ndarray (m, n)
+    status : int
+    nfev : int
+        Right-hand-side evaluations.
+    takeoffs : ndarray (k,)
+        Take-off times [s] (GRF falling to zero after contact), located by
+        bisection on the dense output; at most :data:`MAX_EVENTS`.
+    peak : ndarray (2,)
+        Largest GRF at the ends of the accepted steps [N] and its time [s]
+        (``[0, 0]`` without contact).
+    """
+    none = np.empty(0)
+    t, y, status, nfev, ev, peak, _ = _dopri5_core(
+        rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at_takeoff, True,
+        none, -1, none, np.empty(y0.shape[0]))
+    return t, y, status, nfev, ev, peak
 
 
 @_jit(types.void(_RHS, _OUT, _mat, _vec, _mat, _mat))
@@ -460,3 +533,431 @@ def sweep_kernel(rhs, grf, Y0, P, t_end, dt, rtol, atol, h_max, max_steps, stop,
         n_valid[r] = m
         status[r] = st
         nfev[r] = nf
+
+
+# ---------------------------------------------------------------------------
+# Measures of a GRF curve, compiled.  runimpact.metrics calls these same
+# kernels (after validating its inputs), and the metrics sweep below calls
+# them in its compiled loop: one definition of each measure.  Each mirrors
+# the SciPy/NumPy routine the definition is written in (scipy.signal's
+# find_peaks and peak_prominences, numpy.gradient); tests/test_measures.py
+# checks them against those on random curves with plateaus and ties.
+# ---------------------------------------------------------------------------
+
+_i64 = types.int64
+_f64 = types.float64
+_TINY = np.finfo(float).tiny
+
+
+@_jit(types.UniTuple(_i64, 2)(_vec, _i64, _i64), error_model="numpy")
+def next_maximum(x, m, i):
+    """The next local maximum of ``x[:m]`` scanning from index ``i`` (start at 1).
+
+    As ``scipy.signal.find_peaks`` (its ``_local_maxima_1d``): a maximum is
+    a sample or a flat run of equal samples with a lower neighbour on each
+    side, reported at the run's middle (rounded down).  Returns ``(index,
+    i_next)``, ``index = -1`` when there is none; scan on from ``i_next``.
+    """
+    i_max = m - 1
+    while i < i_max:
+        if x[i - 1] < x[i]:
+            i_ahead = i + 1
+            while i_ahead < i_max and x[i_ahead] == x[i]:
+                i_ahead += 1
+            if x[i_ahead] < x[i]:
+                return (i + i_ahead - 1) // 2, i_ahead + 1
+        i += 1
+    return -1, m
+
+
+@_jit(_f64(_vec, _i64, _i64), error_model="numpy")
+def prominence(x, m, peak):
+    """Topographic prominence of the maximum ``x[peak]`` in ``x[:m]``.
+
+    As ``scipy.signal.peak_prominences`` with no window: the drop from the
+    peak to the higher of the lowest points on either side before the
+    curve rises above the peak (or ends).
+    """
+    v = x[peak]
+    left_min = v
+    i = peak
+    while i >= 0 and x[i] <= v:
+        if x[i] < left_min:
+            left_min = x[i]
+        i -= 1
+    right_min = v
+    i = peak
+    while i <= m - 1 and x[i] <= v:
+        if x[i] < right_min:
+            right_min = x[i]
+        i += 1
+    return v - max(left_min, right_min)
+
+
+@_jit(_i64(_vec, _i64), error_model="numpy")
+def argmax(x, m):
+    """Index of the first largest value of ``x[:m]`` (``numpy.argmax``; NaN wins)."""
+    best = 0
+    for i in range(1, m):
+        if x[i] > x[best] or (x[i] != x[i] and x[best] == x[best]):
+            best = i
+        if x[best] != x[best]:
+            return best
+    return best
+
+
+@_jit(_i64(_vec, _vec, _i64, types.boolean, _f64, _f64), error_model="numpy")
+def impact_index(t, f, m, simulated, min_prominence, max_time):
+    """Index of the impact peak of ``(t[:m], f[:m])``, -1 for none.
+
+    The definition of :func:`runimpact.metrics.impact_peak` (which calls
+    this kernel): the first local maximum whose prominence is at least
+    ``max(min_prominence * max(f), tiny)``, within ``max_time`` [s] of
+    ``t[0]`` (``inf``: no limit), before and below the global maximum; or,
+    with ``simulated``, followed by another such maximum.
+    """
+    i_top = argmax(f, m)
+    fmax = f[i_top]
+    thr = max(min_prominence * fmax, _TINY)
+    first = -1
+    pos = 1
+    while True:
+        pk, pos = next_maximum(f, m, pos)
+        if pk < 0:
+            return -1
+        if prominence(f, m, pk) >= thr:
+            first = pk
+            break
+    if t[first] - t[0] > max_time:
+        return -1
+    if first < i_top and f[first] < fmax:
+        return first
+    if simulated:
+        while True:
+            pk, pos = next_maximum(f, m, pos)
+            if pk < 0:
+                return -1
+            if prominence(f, m, pk) >= thr:
+                return first
+    return -1
+
+
+@_jit(_i64(_vec, _i64, _i64, _f64), error_model="numpy")
+def active_index(f, m, impact, min_prominence):
+    """Index of the active peak of ``f[:m]`` (:func:`runimpact.metrics.active_peak`).
+
+    Without an impact peak (``impact < 0``) the global maximum; else the
+    highest maximum after it whose prominence passes the impact peak's
+    threshold, or, if there is none, the largest sample after it.
+    """
+    if impact < 0:
+        return argmax(f, m)
+    thr = max(min_prominence * f[argmax(f, m)], _TINY)
+    best = -1
+    pos = 1
+    while True:
+        pk, pos = next_maximum(f, m, pos)
+        if pk < 0:
+            break
+        if pk > impact and prominence(f, m, pk) >= thr and (best < 0 or f[pk] > f[best]):
+            best = pk
+    if best >= 0:
+        return best
+    if impact + 1 < m:
+        best = impact + 1
+        for i in range(impact + 2, m):
+            if f[i] > f[best]:
+                best = i
+        return best
+    return impact
+
+
+@_jit(_f64(_vec, _vec, _i64, _i64), error_model="numpy")
+def max_gradient(t, f, m, last):
+    """Largest ``numpy.gradient(f[:m], t[:m])`` over the indices ``0..last``.
+
+    The formula of ``numpy.gradient`` (second-order central differences,
+    first-order at the ends, its uniform-spacing form when every interval is
+    exactly equal), so the result is the same number.  NaN propagates.
+    """
+    d0 = t[1] - t[0]
+    uniform = True
+    for i in range(1, m - 1):
+        if t[i + 1] - t[i] != d0:
+            uniform = False
+            break
+    best = -np.inf
+    for i in range(0, last + 1):
+        if i == 0:
+            g = (f[1] - f[0]) / d0
+        elif i == m - 1:
+            g = (f[m - 1] - f[m - 2]) / (d0 if uniform else t[m - 1] - t[m - 2])
+        elif uniform:
+            g = (f[i + 1] - f[i - 1]) / (2.0 * d0)
+        else:
+            dx1 = t[i] - t[i - 1]
+            dx2 = t[i + 1] - t[i]
+            a = -dx2 / (dx1 * (dx1 + dx2))
+            b = (dx2 - dx1) / (dx1 * dx2)
+            c = dx1 / (dx2 * (dx1 + dx2))
+            g = a * f[i - 1] + b * f[i] + c * f[i + 1]
+        if g != g:
+            return g
+        if g > best:
+            best = g
+    return best
+
+
+@_jit(_f64(_vec, _vec, _f64, _i64), error_model="numpy")
+def crossing_up(t, f, level, stop):
+    """Time of the first sample ``j <= stop`` with ``f[j] >= level``, linearly
+    interpolated from the sample before (``t[0]`` if ``j == 0``, NaN if none)."""
+    for j in range(stop + 1):
+        if f[j] >= level:
+            if j == 0:
+                return t[0]
+            f0 = f[j - 1]
+            f1 = f[j]
+            return t[j - 1] + (level - f0) * (t[j] - t[j - 1]) / (f1 - f0)
+    return np.nan
+
+
+@_jit(_f64(_vec, _vec, _i64), error_model="numpy")
+def loading_rate_20_80(t, f, peak):
+    """Mean slope from 20 % to 80 % of the rise from ``f[0]`` to ``f[peak]`` [N/s]
+    (:func:`runimpact.metrics.loading_rate_20_80`); NaN if there is no rise."""
+    f_td = f[0]
+    rise = f[peak] - f_td
+    if not rise > 0.0:
+        return np.nan
+    lo = f_td + 0.2 * rise
+    hi = f_td + 0.8 * rise
+    return (hi - lo) / (crossing_up(t, f, hi, peak) - crossing_up(t, f, lo, peak))
+
+
+@_jit(_f64(_vec, _vec, _i64, _i64, _i64, _f64), error_model="numpy")
+def _level_crossing(t, f, i_below, i_above, m, level):
+    fa = f[i_below]
+    fb = f[i_above]
+    if fb == fa:
+        return t[i_above]
+    return t[i_below] + (level - fa) * (t[i_above] - t[i_below]) / (fb - fa)
+
+
+@_jit(_f64(_vec, _vec, _i64, _f64, types.boolean), error_model="numpy")
+def longest_above(t, f, m, level, interpolate):
+    """Longest stretch of ``f[:m] > level`` [s].
+
+    With ``interpolate``, :func:`runimpact.metrics.stance_time`: ends
+    interpolated linearly between the samples either side of the level (a
+    stretch touching an end of the record starts at ``t[0]`` or ends at
+    ``t[m-1]``); without, from its first to its last sample (the stance
+    duration check of :mod:`runimpact.metrics`).  0 if ``f`` never exceeds
+    ``level``.
+    """
+    best = 0.0
+    found = False
+    i = 0
+    while i < m:
+        if f[i] > level:
+            a = i
+            while i < m and f[i] > level:
+                i += 1
+            b = i                      # one past the last sample above
+            if interpolate:
+                t_on = t[0] if a == 0 else _level_crossing(t, f, a - 1, a, m, level)
+                t_off = t[m - 1] if b == m else _level_crossing(t, f, b, b - 1, m, level)
+            else:
+                t_on = t[a]
+                t_off = t[b - 1]
+            d = t_off - t_on
+            if not found or d > best:
+                best = d
+                found = True
+        else:
+            i += 1
+    return best
+
+
+#: Names of the per-run measures of :func:`sweep_measures` (columns of its output).
+MEASURES = ("impact_peak", "impact_time", "active_peak", "active_time", "loading_rate_20_80",
+            "loading_rate_max", "loading_rate_mean", "stance_time", "max_grf",
+            "max_deceleration", "max_deceleration_time")
+_M = {name: i for i, name in enumerate(MEASURES)}
+_IP, _IT, _AP, _AT, _LR2080, _LRMAX, _LRMEAN, _ST, _FMAX, _DEC, _DECT = range(len(MEASURES))
+
+#: Longest plausible stance [s] (as :data:`runimpact.metrics.MAX_STANCE_TIME`).
+MAX_STANCE_TIME = 2.0
+#: Force level of the stance-duration check [N] (:data:`runimpact.metrics.STANCE_LEVEL`).
+STANCE_LEVEL = 20.0
+
+
+@_jit(types.void(_vec, _vec, _i64, _vec, types.boolean, types.boolean, _f64, _f64, _f64, _vec),
+      error_model="numpy")
+def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, threshold, out):
+    """The measures :data:`MEASURES` of one curve ``(t[:m], f[:m])`` into ``out``.
+
+    As :mod:`runimpact.metrics` defines them: impact peak and its time after
+    ``t[0]`` (:func:`~runimpact.metrics.impact_peak`, rule ``"simulated"``
+    if ``simulated`` else ``"measured"``), active peak and its time
+    (:func:`~runimpact.metrics.active_peak`), the loading rates of
+    :func:`~runimpact.metrics.impact_metrics` (NaN without an impact peak),
+    :func:`~runimpact.metrics.stance_time` above ``threshold`` [N], the
+    largest force, and, with ``has_a``, the peak deceleration ``max(-a)``
+    and its time (:func:`~runimpact.metrics.max_deceleration`).  NaN where
+    :mod:`runimpact.metrics` would refuse the curve (non-finite, no positive
+    force, mostly negative, a stance longer than :data:`MAX_STANCE_TIME`).
+    """
+    for k in range(out.shape[0]):
+        out[k] = np.nan
+    if m < 2:
+        return
+    for i in range(m):
+        if not np.isfinite(f[i]):
+            return
+    if has_a:
+        ok = True
+        for i in range(m):
+            if not np.isfinite(a[i]):
+                ok = False
+        if ok:
+            i_d = 0
+            for i in range(1, m):
+                if -a[i] > -a[i_d]:
+                    i_d = i
+            out[_DEC] = -a[i_d]
+            out[_DECT] = t[i_d]
+    i_top = argmax(f, m)
+    fmax = f[i_top]
+    out[_FMAX] = fmax
+    fmin = f[0]
+    for i in range(1, m):
+        if f[i] < fmin:
+            fmin = f[i]
+    if not fmax > 0.0 or fmin < -fmax:
+        return
+    if longest_above(t, f, m, min(STANCE_LEVEL, 0.05 * fmax), False) > MAX_STANCE_TIME:
+        return
+    out[_ST] = longest_above(t, f, m, threshold, True)
+    ip = impact_index(t, f, m, simulated, min_prominence, max_time)
+    ap = active_index(f, m, ip, min_prominence)
+    out[_AP] = f[ap]
+    out[_AT] = t[ap] - t[0]
+    if ip > 0:
+        out[_IP] = f[ip]
+        out[_IT] = t[ip] - t[0]
+        out[_LR2080] = loading_rate_20_80(t, f, ip)
+        out[_LRMAX] = max_gradient(t, f, m, ip)
+        out[_LRMEAN] = (f[ip] - f[0]) / (t[ip] - t[0])
+
+
+_RUN_SIGNATURE = types.void(
+    _RHS, _GRF, _vec, _vec, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
+    types.boolean, _mat, _vec, _i64, _vec, types.boolean, _f64, _f64, _f64,
+    _vec, _vec, types.int64[::1], _i64)
+
+
+@_jit(_RUN_SIGNATURE, error_model="numpy")
+def measure_run(rhs, grf, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                keep_states, s_out, g, acc_col, a, simulated, min_prominence, max_time,
+                threshold, y_max, out, info, r):
+    """One run of :func:`sweep_measures`: integrate, fill the grid rows, measure.
+
+    ``g`` (and ``a`` when ``acc_col >= 0``) receive the GRF [N] (and the
+    state derivative ``acc_col``) on the grid, ``s_out`` the states when
+    ``keep_states``; ``info[3 r: 3 r + 3]`` the number of grid rows, the
+    status and the right-hand-side evaluations.
+    """
+    n = y0.shape[0]
+    for j in range(n):
+        y_max[j] = -np.inf
+    if keep_states:
+        tt, yy, st, nf, _, peak, m = _dopri5_core(
+            rhs, grf, y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop, True, g, -1, a,
+            y_max)
+        m = min(tt.shape[0], g.shape[0])
+        # The take-off row is appended off the grid; keep grid rows only.
+        if m > 1 and abs(tt[m - 1] - (m - 1) * dt) > 1e-9 * dt:
+            m -= 1
+        d = np.empty(n)
+        for i in range(m):
+            g[i] = grf(yy[i], p)
+            if acc_col >= 0:
+                rhs(0.0, yy[i], p, d)
+                a[i] = d[acc_col]
+            for j in range(n):
+                s_out[i, j] = yy[i, j]
+                y_max[j] = max(y_max[j], yy[i, j])
+    else:
+        _, _, st, nf, _, peak, m = _dopri5_core(
+            rhs, grf, y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop, False, g, acc_col,
+            a, y_max)
+        m = min(m, g.shape[0])
+    f_max = 0.0
+    for i in range(m):
+        if g[i] > f_max:
+            f_max = g[i]
+    if st >= 0 and peak[0] > 0.0 and f_max < (1.0 - PEAK_RESOLUTION) * peak[0]:
+        st = -5
+    info[3 * r] = m
+    info[3 * r + 1] = st
+    info[3 * r + 2] = nf
+    if st >= 0:
+        curve_measures(t_grid, g, m, a, acc_col >= 0, simulated, min_prominence, max_time,
+                       threshold, out)
+    else:
+        for k in range(out.shape[0]):
+            out[k] = np.nan
+
+
+_SWEEP_MEASURES_SIGNATURE = types.void(
+    _RHS, _GRF, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
+    types.boolean, types.boolean, types.float64[:, :, ::1], _mat, _i64, types.boolean, _f64,
+    _f64, _f64, _mat, _mat, types.int64[::1])
+
+
+_ROW_SIGNATURE = types.void(_i64, *_SWEEP_MEASURES_SIGNATURE.args)
+
+
+@_jit(_ROW_SIGNATURE, error_model="numpy")
+def _measure_row(r, rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                 keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
+                 max_time, threshold, Y_max, M_out, info):
+    """Run ``r`` of :func:`sweep_measures` (scratch rows for what is not kept)."""
+    n_grid = t_grid.shape[0]
+    g = G_out[r] if keep_grf else np.full(n_grid, np.nan)
+    a = np.empty(n_grid if acc_col >= 0 else 1)
+    s = S_out[r] if keep_states else np.empty((1, 1))
+    measure_run(rhs, grf, Y0[r], P[r], t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                keep_states, s, g, acc_col, a, simulated, min_prominence, max_time, threshold,
+                Y_max[r], M_out[r], info, r)
+
+
+@_jit(_SWEEP_MEASURES_SIGNATURE, parallel=True)
+def sweep_measures(rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                   keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
+                   max_time, threshold, Y_max, M_out, info):
+    """:func:`measure_run` for every row of ``Y0``/``P``, spread over the cores.
+
+    The GRF rows go to ``G_out`` when ``keep_grf`` (else to a scratch row),
+    the states to ``S_out`` when ``keep_states``, the measures
+    (:data:`MEASURES`) to ``M_out``, the largest state components on the
+    grid to ``Y_max``, and to ``info`` (3 per run) the rows, status and
+    evaluations.  Runs are independent (``numba.prange``;
+    ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS`` limits the threads).
+    """
+    for r in numba.prange(Y0.shape[0]):
+        _measure_row(r, rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                     keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
+                     max_time, threshold, Y_max, M_out, info)
+
+
+@_jit(_SWEEP_MEASURES_SIGNATURE, nogil=True)
+def sweep_measures_serial(rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
+                          stop, keep_grf, keep_states, S_out, G_out, acc_col, simulated,
+                          min_prominence, max_time, threshold, Y_max, M_out, info):
+    """:func:`sweep_measures` on one thread (for the workers of an executor)."""
+    for r in range(Y0.shape[0]):
+        _measure_row(r, rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
+                     keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
+                     max_time, threshold, Y_max, M_out, info)

@@ -79,6 +79,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy import integrate, signal
 
+from . import integrate as _kernels
 from .constants import G
 from .checks import finite as _finite, nonnegative as _nonnegative, positive as _positive
 
@@ -222,6 +223,8 @@ def _array(name: str, x) -> np.ndarray:
     if not np.all(np.isfinite(a)):
         n_bad = int(np.count_nonzero(~np.isfinite(a)))
         raise ValueError(f"{name} contains {n_bad} NaN or infinite value(s)")
+    if not (a.flags.c_contiguous and a.flags.writeable):
+        a = np.array(a)                 # the compiled kernels take contiguous arrays
     return a
 
 
@@ -275,10 +278,7 @@ def _stance_level(f: np.ndarray, threshold: float = STANCE_LEVEL) -> float:
 
 def _check_stance_duration(t: np.ndarray, f: np.ndarray, name: str = "f") -> None:
     """Raise when the force stays above the stance level longer than MAX_STANCE_TIME."""
-    segs = _segments(f, _stance_level(f))
-    if not segs:
-        return
-    longest = max(float(t[b - 1] - t[a]) for a, b in segs)
+    longest = _kernels.longest_above(t, f, t.size, _stance_level(f), False)
     if longest > MAX_STANCE_TIME:
         raise ValueError(
             f"t: the stance of {name} lasts {longest:.4g} s, longer than any plausible stance "
@@ -300,14 +300,10 @@ def _one_stance(t: np.ndarray, f: np.ndarray, threshold: float = STANCE_LEVEL,
 
 def _crossing_up(t: np.ndarray, f: np.ndarray, level: float, stop: int) -> float:
     """Time of the first upward crossing of ``level`` in ``f[:stop+1]`` (linear)."""
-    above = np.nonzero(f[: stop + 1] >= level)[0]
-    if above.size == 0:
+    tc = _kernels.crossing_up(t, f, float(level), int(stop))
+    if math.isnan(tc):
         raise ValueError("f never reaches the level")
-    j = int(above[0])
-    if j == 0:
-        return float(t[0])
-    f0, f1 = f[j - 1], f[j]
-    return float(t[j - 1] + (level - f0) * (t[j] - t[j - 1]) / (f1 - f0))
+    return float(tc)
 
 
 # ---------------------------------------------------------------------------
@@ -396,18 +392,11 @@ def impact_peak(
     min_prominence = _nonnegative("min_prominence", min_prominence)
     if max_time is not None:
         max_time = _positive("max_time", max_time)
-    fmax = float(np.max(f))
-    peaks, _ = signal.find_peaks(f, prominence=max(min_prominence * fmax, np.finfo(float).tiny))
-    if peaks.size == 0:
-        return None
-    i = int(peaks[0])
-    if max_time is not None and t[i] - t[0] > max_time:
-        return None
-    if i < int(np.argmax(f)) and f[i] < fmax:
-        return Peak(float(t[i]), float(f[i]), i)
-    if rule == "simulated" and peaks.size > 1:
-        return Peak(float(t[i]), float(f[i]), i)
-    return None
+    # The compiled kernel shared with runimpact.sweep's measures: the maxima
+    # and prominences of scipy.signal.find_peaks (tests/test_measures.py).
+    i = int(_kernels.impact_index(t, f, t.size, rule == "simulated", float(min_prominence),
+                                  math.inf if max_time is None else float(max_time)))
+    return None if i < 0 else Peak(float(t[i]), float(f[i]), i)
 
 
 def active_peak(t, f, *, impact: Peak | None | bool = True, **impact_kwargs) -> Peak:
@@ -447,14 +436,13 @@ def active_peak(t, f, *, impact: Peak | None | bool = True, **impact_kwargs) -> 
         i = int(np.argmax(f))
         return Peak(float(t[i]), float(f[i]), i)
     i0 = int(impact.index)
-    # the highest prominent maximum after the impact peak (same threshold)
+    if not 0 <= i0 < f.size:
+        raise ValueError(f"impact.index must lie inside the curve (0 <= index < {f.size}), "
+                         f"got {i0}")
+    # the highest prominent maximum after the impact peak (same threshold),
+    # by the compiled kernel shared with runimpact.sweep's measures
     frac = float(impact_kwargs.get("min_prominence", IMPACT_MIN_PROMINENCE))
-    peaks, _ = signal.find_peaks(f, prominence=max(frac * float(np.max(f)), np.finfo(float).tiny))
-    later = peaks[peaks > i0]
-    if later.size:
-        i = int(later[np.argmax(f[later])])
-    else:
-        i = i0 + 1 + int(np.argmax(f[i0 + 1 :])) if i0 + 1 < f.size else i0
+    i = int(_kernels.active_index(f, f.size, i0, frac))
     return Peak(float(t[i]), float(f[i]), i)
 
 
@@ -637,12 +625,11 @@ def loading_rate_max(t, f, *, until: float | None = None) -> float:
         until = _rise_peak(t, f)[0].time
     else:
         until = _finite("until", until)
-    mask = t <= until
-    if not np.any(mask):
+    last = int(np.searchsorted(t, until, side="right")) - 1     # t[:last + 1] <= until
+    if last < 0:
         raise ValueError(f"until must not precede t[0] ({until} < {t[0]})")
-    with np.errstate(over="ignore", invalid="ignore"):
-        dfdt = np.gradient(f, t)
-    rate = float(np.max(dfdt[mask]))
+    # numpy.gradient's formula, in the compiled kernel shared with runimpact.sweep
+    rate = float(_kernels.max_gradient(t, f, t.size, last))
     if not math.isfinite(rate):
         raise ValueError(f"f: the loading rate overflows (|f| up to {float(np.max(np.abs(f))):.4g} N); "
                          f"is f in newtons?")
@@ -996,10 +983,10 @@ def stance_time(t, f, threshold: float = 20.0) -> float:
     float
         Contact time, t_c [s]; 0.0 if the force never exceeds the threshold.
     """
-    times = stance_phase_times(t, f, threshold)
-    if not times:
-        return 0.0
-    return float(max(b - a for a, b in times))
+    t, f = _curve(t, f)
+    threshold = _finite("threshold", threshold)
+    # stance_phase_times' longest segment, by the kernel shared with runimpact.sweep
+    return float(_kernels.longest_above(t, f, t.size, threshold, True))
 
 
 def effective_contact_time(t, f, mass: float, *, g: float = G) -> float:

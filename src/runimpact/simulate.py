@@ -38,10 +38,11 @@ import numpy as np
 
 from .codegen import compile_system
 from .constants import G
-from .integrate import PEAK_RESOLUTION, STATUS_MESSAGES, RunStatus
+from . import integrate
+from .integrate import MEASURES, PEAK_RESOLUTION, STATUS_MESSAGES, RunStatus
 
 __all__ = ["SimulationError", "SimulationResult", "SweepResult", "PhysicsWarning", "simulate",
-           "sweep", "compiled", "MIN_RTOL", "MIN_ATOL", "MAX_RTOL", "MAX_ATOL", "SWEEP_MEMORY_LIMIT"]
+           "sweep", "compiled", "MEASURES", "MIN_RTOL", "MIN_ATOL", "MAX_RTOL", "MAX_ATOL", "SWEEP_MEMORY_LIMIT"]
 
 #: Smallest accepted relative tolerance (as ``solve_ivp``: 100 machine epsilons).
 MIN_RTOL = 100 * np.finfo(float).eps
@@ -358,8 +359,9 @@ class SweepResult(RunStatus):
     ----------
     t : ndarray (m,)
         Output times [s].
-    grf : ndarray (runs, m)
+    grf : ndarray (runs, m) or None
         Vertical GRF [N]; NaN after a run stopped (take-off or failure).
+        ``None`` for a sweep with ``keep_grf=False`` (measures only).
     n_valid : ndarray (runs,)
         Number of valid samples of each run (a failed run keeps the rows
         it computed before it failed).
@@ -378,22 +380,52 @@ class SweepResult(RunStatus):
         :func:`simulate` would warn; empty lists for plausible runs.  The
         tests that need the whole motion (the spring-mass leg's length) are
         :func:`simulate`'s only.
+    measures : dict
+        Measure name (:data:`MEASURES`) -> array over the runs, computed in
+        the compiled loop with the definitions of :mod:`runimpact.metrics`
+        applied to each run's GRF on the grid (``t``, ``grf``):
+
+        - ``impact_peak`` [N], ``impact_time`` [s] after touchdown:
+          :func:`~runimpact.metrics.impact_peak` (the sweep's ``rule``);
+        - ``active_peak`` [N], ``active_time`` [s]:
+          :func:`~runimpact.metrics.active_peak` after that impact peak;
+        - ``loading_rate_20_80``, ``loading_rate_max``, ``loading_rate_mean``
+          [N/s]: :func:`~runimpact.metrics.impact_metrics` (up to the impact
+          peak; NaN without one);
+        - ``stance_time`` [s]: :func:`~runimpact.metrics.stance_time` above
+          the sweep's ``threshold``;
+        - ``max_grf`` [N]: the largest GRF on the grid;
+        - ``max_deceleration`` [m/s^2], ``max_deceleration_time`` [s]:
+          :func:`~runimpact.metrics.max_deceleration` of the body
+          ``deceleration`` (NaN when none was asked for).
+
+        Times are grid instants (``i dt``, the same numbers as ``t[i]``).
+        NaN for a failed run, and where :mod:`runimpact.metrics` would
+        refuse the curve (no positive force, say).
     """
 
     t: np.ndarray
-    grf: np.ndarray
+    grf: np.ndarray | None
     n_valid: np.ndarray
     states: np.ndarray | None
     status: np.ndarray
     nfev: np.ndarray
     params: dict
     warnings: list = field(default_factory=list)
+    measures: dict = field(default_factory=dict)
 
     def __len__(self):
-        return self.grf.shape[0]
+        return self.status.shape[0]
+
+    def _need_grf(self):
+        if self.grf is None:
+            raise ValueError("this sweep kept no GRF curves (keep_grf=False): its per-run "
+                             "measures are in .measures; sweep again with keep_grf=True for "
+                             "the curves")
 
     def curve(self, i):
         """``(t, grf)`` of run ``i`` without padding (a failed run's rows before it failed)."""
+        self._need_grf()
         k = int(self.n_valid[i])
         return self.t[:k], self.grf[i, :k]
 
@@ -401,7 +433,9 @@ class SweepResult(RunStatus):
         """Largest GRF of every run [N] (NaN for a failed run)."""
         out = np.full(len(self), np.nan)
         ok = self.ok & (self.n_valid > 0)
-        if ok.any():
+        if self.grf is None:
+            out[ok] = self.measures["max_grf"][ok]
+        elif ok.any():
             out[ok] = np.nanmax(self.grf[ok], axis=1)
         return out
 
@@ -419,15 +453,184 @@ def _failure_summary(status, runs) -> str:
     return f"{failed.size} of {runs} runs failed: " + "; ".join(parts)
 
 
+def _param_columns(model, arrays, runs):
+    """Validated parameter columns (name -> array of ``runs`` values), without Python per run.
+
+    Each value is checked as :meth:`Parameter.checked` checks it, on the
+    whole column at once; the first bad value of a column is passed to
+    ``checked`` for its message, prefixed with the run.
+    """
+    cols = {}
+    for par in model.parameters:
+        if par.name not in arrays:
+            cols[par.name] = np.full(runs, par.checked(par.value))
+            continue
+        a = np.ascontiguousarray(arrays[par.name], dtype=float)
+        bad = ~np.isfinite(a)
+        if par.minimum is not None:
+            bad |= (a <= par.minimum) if par.strict else (a < par.minimum)
+        if par.maximum is not None:
+            bad |= a >= par.maximum
+        if bad.any():
+            r = int(np.flatnonzero(bad)[0])
+            try:
+                par.checked(a[r])
+            except ValueError as err:
+                raise ValueError(f"run {r}: {err}") from None
+            raise ValueError(f"run {r}: parameter {par.name!r} = {a[r]!r} is invalid")
+        cols[par.name] = a
+    return cols
+
+
+def _distinct_rows(cols, names, runs):
+    """Index of one run per distinct combination of ``cols[names]`` (all runs' index map)."""
+    varying = [n for n in names if np.ptp(cols[n]) != 0.0]
+    if not varying:
+        return np.zeros(1, dtype=np.int64), np.zeros(runs, dtype=np.int64)
+    _, first, inverse = np.unique(np.column_stack([cols[n] for n in varying]), axis=0,
+                                  return_index=True, return_inverse=True)
+    return first, inverse.ravel()
+
+
+def _row(cols, r):
+    return {k: float(v[r]) for k, v in cols.items()}
+
+
+def _validate_and_initial_states(model, cols, swept, runs, n_state):
+    """Contact-law validation and touchdown states ``Y0`` (runs x n_state), vectorised.
+
+    The laws are validated once per distinct set of their parameters (once
+    for a sweep that does not vary them).  The states of the library's
+    models are assembled column by column; another model's
+    ``initial_state`` is called once per distinct parameter set.
+    """
+    from .models import MSDModel, SpringMassRunner, _Declared
+    cls = type(model)
+    if cls._validate_laws is _Declared._validate_laws:
+        law_names = []
+    elif cls._validate_laws is MSDModel._validate_laws:
+        law_names = sorted({n for el in model.contacts for n in el.law.parameters})
+    else:
+        law_names = sorted(cols)
+    if law_names:
+        first, _ = _distinct_rows(cols, [n for n in law_names if n in swept] or law_names[:1],
+                                  runs)
+        for r in first:
+            try:
+                model._validate_laws(_row(cols, int(r)))
+            except ValueError as err:
+                raise ValueError(f"run {int(r)}: {err}") from None
+    Y0 = np.zeros((runs, n_state))
+    if cls.initial_state is MSDModel.initial_state:
+        n = model.n
+        for i, name in enumerate(model.touchdown_velocity):
+            Y0[:, n + i] = cols[name]
+    elif cls.initial_state is SpringMassRunner.initial_state:
+        Y0[:, 2] = cols["vx0"]
+        Y0[:, 3] = cols["vy0"]
+    else:
+        first, inverse = _distinct_rows(cols, sorted(swept), runs)
+        Y0 = np.array([model.initial_state(_row(cols, int(r))) for r in first],
+                      dtype=float)[inverse]
+    return np.ascontiguousarray(Y0)
+
+
+def _implausible(model, Y_max, cols, ok):
+    """Runs whose extremes are implausible (``model.implausible_extremes``), vectorised
+    for the library's models; ``None`` when every ``ok`` run must be checked."""
+    from .models import MAX_BODY_DISPLACEMENT, MSDModel, SpringMassRunner
+    cls = type(model)
+    if cls.implausible_extremes is MSDModel.implausible_extremes:
+        flag = np.any(Y_max[:, :model.n] > MAX_BODY_DISPLACEMENT, axis=1)
+    elif cls.implausible_extremes is SpringMassRunner.implausible_extremes:
+        flag = Y_max[:, 1] - cols["L0"] * np.cos(cols["theta0"]) > 0
+    else:
+        return None
+    return ok & flag
+
+
+_KERNELS: dict[int, tuple] = {}
+
+_BOUND_MEASURES = """
+def parallel(Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop, keep_grf,
+             keep_states, S, G, acc_col, simulated, min_prominence, max_time, threshold, Y_max,
+             M, info):
+    integrate.sweep_measures(rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
+                             stop, keep_grf, keep_states, S, G, acc_col, simulated,
+                             min_prominence, max_time, threshold, Y_max, M, info)
+
+
+def serial(Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop, keep_grf,
+           keep_states, S, G, acc_col, simulated, min_prominence, max_time, threshold, Y_max,
+           M, info):
+    integrate.sweep_measures_serial(rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max,
+                                    max_steps, stop, keep_grf, keep_states, S, G, acc_col,
+                                    simulated, min_prominence, max_time, threshold, Y_max, M,
+                                    info)
+"""
+
+
+def _measure_kernels(c):
+    """``(parallel, serial)`` measure-sweep kernels bound to compiled system ``c``.
+
+    Calling the shared kernels from compiled code avoids converting the
+    generated functions to function pointers on every call (as
+    :mod:`runimpact.codegen` binds its own kernels).
+    """
+    key = id(c)
+    if key not in _KERNELS or _KERNELS[key][0] is not c:
+        ns = {"rhs": c.rhs, "grf": c.grf, "integrate": integrate}
+        exec(_BOUND_MEASURES, ns)
+        _KERNELS[key] = (c, numba.njit(ns["parallel"]), numba.njit(nogil=True)(ns["serial"]))
+    return _KERNELS[key][1:]
+
+
+def _run_chunk(model, Y0, P, run):
+    """Runs ``Y0``/``P`` of a sweep on one thread (what an executor's worker does).
+
+    Returns ``(G, S, M, Y_max, info)`` as :func:`runimpact.integrate.sweep_measures`
+    fills them.
+    """
+    c = compiled(model)
+    runs = Y0.shape[0]
+    G, S, M, Y_max, info = _chunk_arrays(runs, run, c.n_state)
+    _measure_kernels(c)[1](Y0, P, *run["args"][:10], S, G, *run["args"][10:], Y_max, M, info)
+    return G, S, M, Y_max, info
+
+
+def _chunk_arrays(runs, run, n_state):
+    n_grid = run["n_grid"]
+    G = np.full((runs, n_grid) if run["keep_grf"] else (1, 1), np.nan)
+    S = np.full((runs, n_grid, n_state) if run["keep_states"] else (1, 1, 1), np.nan)
+    M = np.full((runs, len(MEASURES)), np.nan)
+    Y_max = np.full((runs, n_state), np.nan)
+    info = np.zeros(3 * runs, dtype=np.int64)
+    return G, S, M, Y_max, info
+
+
 def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8, atol=1e-10,
           h_max=1e-3, max_steps=1_000_000, stop_at_takeoff=True, keep_states=False,
-          errors: str = "raise", progress: Callable[[int, int], None] | None = None,
-          memory_limit: float = SWEEP_MEMORY_LIMIT):
-    """Simulate ``model`` for many parameter sets in one compiled loop.
+          keep_grf=True, deceleration: str | None = None, rule: str = "simulated",
+          threshold: float = 20.0, errors: str = "raise",
+          progress: Callable[[int, int], None] | None = None,
+          memory_limit: float = SWEEP_MEMORY_LIMIT, executor=None, chunk_size: int | None = None):
+    """Simulate ``model`` for many parameter sets in one compiled loop, with per-run measures.
 
-    The runs go to the compiled kernel in chunks of about a fifth of a
-    second, so that Ctrl-C stops a long sweep within about a second and
-    ``progress`` can report.
+    Every run's standard measures (impact peak and time, active peak,
+    loading rates, stance time, largest GRF and, for one body, the peak
+    deceleration) are computed in the compiled loop with the definitions of
+    :mod:`runimpact.metrics` (:attr:`SweepResult.measures`).  The GRF curves
+    are kept unless ``keep_grf=False``: a measures-only sweep stores a few
+    numbers per run.  The parameter sets are assembled and validated as
+    arrays (no Python per run).
+
+    Without ``executor`` the runs go to the compiled kernel, spread over the
+    cores, in chunks of about a fifth of a second, so that Ctrl-C stops a
+    long sweep within about a second and ``progress`` can report.  With an
+    ``executor`` (any :class:`concurrent.futures.Executor`: a thread or
+    process pool, a ``dask.distributed`` client's ``get_executor()``, ...)
+    chunks of runs are submitted to it and each runs on one thread of a
+    worker; the results are the same numbers as a local sweep's.
 
     Parameters
     ----------
@@ -440,6 +643,17 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
         As in :func:`simulate`.
     keep_states : bool
         Also return every state on the grid (memory: runs x m x 2n floats).
+    keep_grf : bool
+        Keep every run's GRF on the grid (``SweepResult.grf``; memory: runs
+        x m floats).  ``False``: measures only (``grf`` is ``None``).
+    deceleration : str, optional
+        Name of the body whose peak deceleration [m/s^2] is measured
+        (``max_deceleration``; one more right-hand-side evaluation per grid
+        row); default none (NaN).
+    rule : {"simulated", "measured"}
+        Impact-peak rule of the measures (:func:`runimpact.metrics.impact_peak`).
+    threshold : float
+        Force threshold of the stance time [N] (:func:`runimpact.metrics.stance_time`).
     errors : {"raise", "warn", "ignore"}
         What a failed run does: raise :class:`SimulationError` (its
         ``result`` holds the whole :class:`SweepResult`, good runs intact),
@@ -450,6 +664,12 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     memory_limit : float
         Largest memory the outputs may take [bytes]; a larger sweep is
         refused before it starts (split it, or raise ``dt``).
+    executor : concurrent.futures.Executor, optional
+        Where the chunks of runs go (the model must be picklable for a
+        process or cluster executor; each worker compiles it once).
+    chunk_size : int, optional
+        Runs per chunk submitted to ``executor`` (default: a 32nd of the
+        runs, at least 1).
 
     Returns
     -------
@@ -481,20 +701,43 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     if isinstance(memory_limit, (bool, np.bool_)) or not isinstance(memory_limit, numbers.Real) \
             or not memory_limit > 0:
         raise ValueError(f"memory_limit must be a positive number of bytes, got {memory_limit!r}")
+    for name, flag in (("keep_states", keep_states), ("keep_grf", keep_grf)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise TypeError(f"{name} must be True or False, got {flag!r}")
+    from .metrics import IMPACT_MAX_TIME, IMPACT_MIN_PROMINENCE, IMPACT_RULES
+    if rule not in IMPACT_RULES:
+        raise ValueError(f"rule must be one of {IMPACT_RULES}, got {rule!r}")
+    threshold = _real("threshold", threshold)
+    if not np.isfinite(threshold):
+        raise ValueError(f"threshold must be a finite force [N], got {threshold!r}")
+    bodies = list(getattr(model, "body_names", []))
+    if deceleration is not None and deceleration not in bodies:
+        raise ValueError(f"deceleration must be the name of a body of {model.name!r} "
+                         f"({bodies}) or None, got {deceleration!r}")
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise TypeError(f"executor must be a concurrent.futures.Executor (with .submit), got "
+                        f"{type(executor).__name__}")
+    if chunk_size is not None and (isinstance(chunk_size, (bool, np.bool_))
+                                   or not isinstance(chunk_size, numbers.Integral)
+                                   or chunk_size < 1):
+        raise ValueError(f"chunk_size must be a positive integer or None, got {chunk_size!r}")
     arrays = {}
     for k, v in params.items():
-        raw = np.atleast_1d(np.asarray(v, dtype=object))
+        raw = np.atleast_1d(np.asarray(v))
         if raw.size == 0:
             raise ValueError(f"values of {k!r} are empty: give at least one value")
-        if any(x is None or isinstance(x, (bool, np.bool_, str, bytes)) for x in raw.ravel()):
-            raise ValueError(f"values of {k!r} must be numbers, got {v!r:.80}")
+        if raw.dtype.kind not in "iuf":       # an array of numbers is checked as a whole
+            raw = raw.astype(object)
+            if any(x is None or isinstance(x, (bool, np.bool_, str, bytes)) for x in raw.ravel()):
+                raise ValueError(f"values of {k!r} must be numbers, got {v!r:.80}")
         try:
-            arrays[k] = np.atleast_1d(np.asarray(v, dtype=float))
+            arr = np.atleast_1d(np.asarray(v, dtype=float))
         except (TypeError, ValueError):
             raise ValueError(f"values of {k!r} must be numbers, got {v!r:.80}") from None
-        if arrays[k].ndim != 1:
+        if arr.ndim != 1:
             raise ValueError(f"values of {k!r} must be a scalar or a 1-D array, "
-                             f"got shape {arrays[k].shape}")
+                             f"got shape {arr.shape}")
+        arrays[k] = arr
     lengths = {len(a) for a in arrays.values() if len(a) != 1}
     if len(lengths) > 1:
         raise ValueError(f"swept parameter arrays differ in length: "
@@ -503,57 +746,77 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     arrays = {k: np.broadcast_to(a, (runs,)) for k, a in arrays.items()}
     c = compiled(model)
     n_grid = int(np.floor(st["t_end"] / st["dt"] + 1e-9)) + 1
-    need = 8.0 * runs * n_grid * (1 + (c.n_state if keep_states else 0))
+    need = 8.0 * runs * (n_grid * ((1 if keep_grf else 0) + (c.n_state if keep_states else 0))
+                         + len(MEASURES) + c.n_state)
     if need > memory_limit:
         raise ValueError(f"the sweep's outputs would take {need / 1024 ** 3:.2f} GiB "
                          f"({runs} runs x {n_grid} samples{' x states' if keep_states else ''}), "
                          f"more than memory_limit = {memory_limit / 1024 ** 3:.2f} GiB: split the "
-                         f"sweep, raise dt or reduce t_end")
-    P = np.empty((runs, len(c.param_names)))
-    Y0 = np.empty((runs, c.n_state))
-    for r in range(runs):
-        try:
-            m = model.with_params(**{k: a[r] for k, a in arrays.items()})
-            vals = m.values()
-        except ValueError as err:
-            raise ValueError(f"run {r}: {err}") from None
-        P[r] = [vals[n] for n in c.param_names]
-        Y0[r] = m.initial_state(vals)
-    G_out = np.full((runs, n_grid), np.nan)
-    S_out = np.full((runs, n_grid, c.n_state) if keep_states else (1, 1, c.n_state), np.nan)
-    n_valid = np.zeros(runs, dtype=np.int64)
-    status = np.zeros(runs, dtype=np.int64)
-    nfev = np.zeros(runs, dtype=np.int64)
-    Y_max = np.full((runs, c.n_state), np.nan)
-    args = (st["t_end"], st["dt"], st["rtol"], st["atol"], st["h_max"], int(max_steps),
-            bool(stop_at_takeoff), bool(keep_states))
-    done = 0
-    chunk = max(1, 2 * numba.get_num_threads())
-    while done < runs:
-        stop = min(runs, done + chunk)
-        t0 = time.perf_counter()
-        c.sweep(Y0[done:stop], P[done:stop], *args, G_out[done:stop],
-                S_out[done:stop] if keep_states else S_out, n_valid[done:stop],
-                status[done:stop], nfev[done:stop], Y_max[done:stop])
-        elapsed = time.perf_counter() - t0
-        # Aim at chunks of about 0.2 s: Ctrl-C is honoured between chunks.
-        per_run = max(elapsed, 1e-6) / (stop - done)
-        chunk = int(min(max(1, 2 * (stop - done)), max(1.0, 0.2 / per_run)))
-        done = stop
-        if progress is not None:
-            progress(done, runs)
-    result = SweepResult(t=np.arange(n_grid) * st["dt"], grf=G_out, n_valid=n_valid,
-                         states=S_out if keep_states else None, status=status, nfev=nfev,
-                         params=dict(arrays), warnings=[[] for _ in range(runs)])
+                         f"sweep, raise dt, reduce t_end or keep_grf=False")
+    cols = _param_columns(model, arrays, runs)
+    P = np.ascontiguousarray(np.column_stack([cols[n] for n in c.param_names]))
+    Y0 = _validate_and_initial_states(model, cols, set(arrays), runs, c.n_state)
+    acc_col = -1 if deceleration is None else c.n_state // 2 + bodies.index(deceleration)
+    t_grid = np.arange(n_grid) * st["dt"]
+    max_time = IMPACT_MAX_TIME if IMPACT_MAX_TIME is not None else np.inf
+    run = {"n_grid": n_grid, "keep_grf": bool(keep_grf), "keep_states": bool(keep_states),
+           "args": (t_grid, st["t_end"], st["dt"], st["rtol"], st["atol"], st["h_max"],
+                    int(max_steps), bool(stop_at_takeoff), bool(keep_grf), bool(keep_states),
+                    int(acc_col), rule == "simulated", float(IMPACT_MIN_PROMINENCE),
+                    float(max_time), float(threshold))}
+    G, S, M, Y_max, info = _chunk_arrays(runs, run, c.n_state)
+    if executor is None:
+        kern = _measure_kernels(c)[0]
+        done = 0
+        chunk = max(1, 2 * numba.get_num_threads())
+        while done < runs:
+            stop = min(runs, done + chunk)
+            t0 = time.perf_counter()
+            kern(Y0[done:stop], P[done:stop], *run["args"][:10],
+                 S[done:stop] if keep_states else S, G[done:stop] if keep_grf else G,
+                 *run["args"][10:], Y_max[done:stop], M[done:stop], info[3 * done:3 * stop])
+            elapsed = time.perf_counter() - t0
+            # Aim at chunks of about 0.2 s: Ctrl-C is honoured between chunks.
+            per_run = max(elapsed, 1e-6) / (stop - done)
+            chunk = int(min(max(1, 2 * (stop - done)), max(1.0, 0.2 / per_run)))
+            done = stop
+            if progress is not None:
+                progress(done, runs)
+    else:
+        size = int(chunk_size) if chunk_size is not None else max(1, -(-runs // 32))
+        bounds = [(a, min(runs, a + size)) for a in range(0, runs, size)]
+        futures = {executor.submit(_run_chunk, model, Y0[a:b], P[a:b], run): (a, b)
+                   for a, b in bounds}
+        from concurrent.futures import as_completed
+        done = 0
+        for fut in as_completed(futures):
+            a, b = futures[fut]
+            g, s_, m, y, inf = fut.result()
+            if keep_grf:
+                G[a:b] = g
+            if keep_states:
+                S[a:b] = s_
+            M[a:b] = m
+            Y_max[a:b] = y
+            info[3 * a:3 * b] = inf
+            done += b - a
+            if progress is not None:
+                progress(done, runs)
+    n_valid, status, nfev = info[0::3].copy(), info[1::3].copy(), info[2::3].copy()
+    measures = {name: M[:, i].copy() for i, name in enumerate(MEASURES)}
+    result = SweepResult(t=t_grid, grf=G if keep_grf else None, n_valid=n_valid,
+                         states=S if keep_states else None, status=status, nfev=nfev,
+                         params=dict(arrays), warnings=[[] for _ in range(runs)],
+                         measures=measures)
+    ok = status >= 0
     check = getattr(model, "implausible_extremes", None)
-    n_q = c.n_state // 2
-    for r in np.flatnonzero(status >= 0):
-        w = result.warnings[r]
-        if check is not None:
-            vals = dict(zip(c.param_names, P[r]))
-            w.extend(check(Y_max[r, :n_q], vals))
-        if not np.any(G_out[r, :n_valid[r]] > 0):
-            w.append(_NO_LOAD)
+    if check is not None:
+        flagged = _implausible(model, Y_max, cols, ok)
+        n_q = c.n_state // 2
+        for r in np.flatnonzero(ok if flagged is None else flagged):
+            result.warnings[r].extend(check(Y_max[r, :n_q], _row(cols, int(r))))
+    for r in np.flatnonzero(ok & ~(measures["max_grf"] > 0)):
+        result.warnings[r].append(_NO_LOAD)
     flagged = [int(r) for r in range(runs) if result.warnings[r]]
     if flagged:
         warnings.warn(f"sweep of {model.name!r}: {len(flagged)} of {runs} runs are meaningless for "
