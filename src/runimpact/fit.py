@@ -239,13 +239,13 @@ def _sweep_chunk(args):
     return _safe_sweep(model, params, t_end, settings)
 
 
-def _safe_sweep(model, params, t_end, settings):
-    """One sweep in which a failed run is recorded, not raised.
+def _safe_sweep(model, params, t_end, settings, executor=None):
+    """One sweep in which a failed run is recorded, not raised (chunks to ``executor`` if given).
 
     Returns (t, grf (runs x m, NaN-padded; NaN for a failed run), n_valid,
     status, nfev_total).
     """
-    sw = sweep(model, params, t_end, errors="ignore", **settings)
+    sw = sweep(model, params, t_end, errors="ignore", executor=executor, **settings)
     grf = sw.grf
     failed = sw.status < 0
     if failed.any():
@@ -454,6 +454,10 @@ class GRFObjective:
         1: all in this process).  The processes are started with "spawn"
         and each compiles the model once (a few seconds), so this pays only
         for long fits; the model must be picklable.
+    executor : concurrent.futures.Executor, optional
+        Where the runs of each evaluation go instead, in chunks (a process
+        pool, a ``dask.distributed`` client's ``get_executor()``, ...; see
+        :func:`runimpact.sweep`); the costs are the same numbers.
 
     Attributes
     ----------
@@ -477,8 +481,9 @@ class GRFObjective:
                  lowpass: float | None = None, dt: float = 5e-4,
                  rtol: float = 1e-8, atol: float = 1e-10, h_max: float = 1e-3,
                  max_steps: int = 1_000_000, body_weight: float | None = None,
-                 failure_cost: float | None = None, workers: int = 1):
+                 failure_cost: float | None = None, workers: int = 1, executor=None):
         self.model = model
+        self.executor = executor
         self.curves, self._single = _curves(t, f)
         self.names, self.lower, self.upper = _bounds(free)
         self.transform = transform
@@ -603,6 +608,8 @@ class GRFObjective:
     # -- simulation ----------------------------------------------------------
     def _run(self, params):
         runs = len(next(iter(params.values())))
+        if self.executor is not None:
+            return _safe_sweep(self.model, params, self.t_end, self.settings, self.executor)
         if self.workers == 1 or runs < 2 * self.workers:
             return _safe_sweep(self.model, params, self.t_end, self.settings)
         if self._pool is None:
@@ -1002,7 +1009,8 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
             init: str = "latinhypercube", polish: bool = True, polish_max_nfev: int | None = None,
             diff_step: float = 1e-4, x0: Mapping[str, float] | None = None, dt: float = 5e-4,
             rtol: float = 1e-8, atol: float = 1e-10, h_max: float = 1e-3, max_steps: int = 1_000_000,
-            body_weight: float | None = None, failure_cost: float | None = None) -> FitResult:
+            body_weight: float | None = None, failure_cost: float | None = None,
+            executor=None) -> FitResult:
     """Fit a model's free parameters to measured vertical GRF curves.
 
     Parameters
@@ -1031,6 +1039,8 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
         Seed of the global search (default 0: reproducible).
     workers : int, optional
         Processes sharing each evaluation (default 1).
+    executor : concurrent.futures.Executor, optional
+        Where each evaluation's runs go in chunks (see :class:`GRFObjective`).
     transform : callable, optional
         Maps free parameters to model parameters (see :class:`GRFObjective`).
     align : float or None, optional
@@ -1096,7 +1106,7 @@ def fit_grf(model, t, f, free: Mapping[str, tuple], *, t_end: float | None = Non
     obj = GRFObjective(model, t, f, free, transform=transform, weights=weights, t_end=t_end,
                        align=align, lowpass=lowpass, dt=dt, rtol=rtol, atol=atol, h_max=h_max, max_steps=max_steps,
                        body_weight=body_weight,
-                       failure_cost=failure_cost, workers=workers)
+                       failure_cost=failure_cost, workers=workers, executor=executor)
     n = len(obj.names)
     lo, span = obj.lower, obj.upper - obj.lower
     messages, ok = [], True
