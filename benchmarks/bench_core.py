@@ -320,12 +320,11 @@ def main(argv=None):
     text = "\n".join(f"{k:<{w}}  {v}" for k, v in rows)
     print(text)
     if args.write:
-        md = ["# Benchmark results", "",
-              "Produced by `benchmarks/bench_core.py --write` (one fresh process). "
-              "Wall times on a shared machine vary by tens of per cent between runs.", "",
-              "| quantity | value |", "|---|---|"]
-        md += [f"| {k.strip()} | {v} |" for k, v in rows]
-        Path(__file__).with_name("RESULTS.md").write_text("\n".join(md) + "\n")
+        from bench_peers import write_section      # the same results file, its own section
+        write_section("bench_core", "Core: simulate() and sweep() against a SciPy baseline",
+                      "Produced by `benchmarks/bench_core.py --write` (one fresh process). "
+                      "Wall times on a shared machine vary by tens of per cent between runs.",
+                      rows)
     return 0 if ok_ratio and ok_acc and ok_rule else 1
 
 

@@ -328,11 +328,16 @@ def impact_peak(
     This is the library's one definition of the impact peak; every chapter
     and study uses it (with one of the two rules below).
 
-    The local maxima of ``f`` are found with :func:`scipy.signal.find_peaks`
-    and kept when their topographic prominence is at least
-    ``min_prominence * max(f)``.  For the impact peak, which rises from
-    touchdown, the prominence is the drop from the peak to the trough that
-    separates it from the (higher) active peak.
+    The local maxima of ``f`` are those :func:`scipy.signal.find_peaks`
+    finds (a flat maximum at its middle sample), kept when their topographic
+    prominence (:func:`scipy.signal.peak_prominences`) is at least
+    ``min_prominence * max(f)``.  The search runs in a compiled kernel
+    (:func:`runimpact.integrate.impact_index`) that :func:`runimpact.sweep`
+    also calls for its per-run measures, so a sweep's impact peaks are this
+    definition; ``tests/test_measures.py`` checks the kernel against SciPy.
+    For the impact peak, which rises from touchdown, the prominence is the
+    drop from the peak to the trough that separates it from the (higher)
+    active peak.
 
     ``rule="measured"`` (default): the impact peak is the **first** kept
     maximum, if it

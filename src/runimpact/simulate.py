@@ -746,8 +746,7 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     arrays = {k: np.broadcast_to(a, (runs,)) for k, a in arrays.items()}
     c = compiled(model)
     n_grid = int(np.floor(st["t_end"] / st["dt"] + 1e-9)) + 1
-    need = 8.0 * runs * (n_grid * ((1 if keep_grf else 0) + (c.n_state if keep_states else 0))
-                         + len(MEASURES) + c.n_state)
+    need = 8.0 * runs * n_grid * ((1 if keep_grf else 0) + (c.n_state if keep_states else 0))
     if need > memory_limit:
         raise ValueError(f"the sweep's outputs would take {need / 1024 ** 3:.2f} GiB "
                          f"({runs} runs x {n_grid} samples{' x states' if keep_states else ''}), "
