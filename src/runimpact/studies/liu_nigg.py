@@ -85,8 +85,10 @@ References
 from __future__ import annotations
 
 import itertools
+import json as _json
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -153,6 +155,18 @@ __all__ = [
     "sweep_ranges",
     "published_claims",
     "ln_incorrect",
+    "SOBOL_PARAMETERS",
+    "SOBOL_SPREAD",
+    "SOBOL_V0",
+    "SOBOL_OUTPUTS",
+    "SOBOL_N_FULL",
+    "SOBOL_FILE",
+    "sobol_problem",
+    "sobol_study",
+    "sobol_write",
+    "sobol_load",
+    "sobol_ranking",
+    "sobol_damping_dominates",
 ]
 
 #: Touchdown velocity of every mass, v0 [m/s] (Nigg & Liu 1999).
@@ -1672,3 +1686,145 @@ def ln_incorrect() -> Mapping[str, Outcome]:
         f"{b['which']} v = {b['v']:.1f} m/s, {b['masses']} masses, preload {b['preload']:g}: "
         f"{b['hard']:.0f} / {b['soft']:.0f} N. Claim holds if (1) and (2). The review's second "
         "half (the correctly simulated model does not match experiments) is not tested here.")}
+
+
+# ---------------------------------------------------------------------------
+# global sensitivity (Sobol indices)
+# ---------------------------------------------------------------------------
+
+#: The model parameters of the global sensitivity study (the 13 of the body
+#: and its contact scale), each varied uniformly within +/- SOBOL_SPREAD of
+#: its typical value, and the touchdown velocity of all four masses.
+SOBOL_PARAMETERS = ("m1", "m2", "m3", "m4", "k1", "k2", "k3", "k4", "k5", "c1", "c2", "c4", "A_c")
+#: Relative half-width of every parameter's range in the Sobol study [-].
+SOBOL_SPREAD = 0.3
+#: Range of the touchdown velocity in the Sobol study, v0 [m/s].
+SOBOL_V0 = (0.4, 0.8)
+#: The outputs of the Sobol study: name -> measure of :func:`runimpact.sweep`.
+SOBOL_OUTPUTS = {"fzi": "impact_peak", "t_fzi": "impact_time", "gzi_2080": "loading_rate_20_80"}
+#: Base samples of the stored (full) study: 8192 x (14 + 2) = 131,072 runs.
+SOBOL_N_FULL = 8192
+#: Where the full study is stored.
+SOBOL_FILE = Path(__file__).with_name("liu_nigg_sobol.json")
+
+
+def sobol_problem(condition: str = "hard", spread: float = SOBOL_SPREAD,
+                  v0: tuple[float, float] = SOBOL_V0) -> dict:
+    """The SALib problem of the Sobol study: factor names and uniform bounds [SI].
+
+    Parameters
+    ----------
+    condition : str, optional
+        Condition whose typical values are the centres (:data:`CONDITIONS`).
+    spread : float, optional
+        Relative half-width of each parameter's range, 0 < spread < 1 [-].
+    v0 : (float, float), optional
+        Range of the touchdown velocity [m/s].
+
+    Returns
+    -------
+    dict
+        ``{"num_vars", "names", "bounds"}``; the last factor is ``"v0"``.
+    """
+    if not 0.0 < spread < 1.0:
+        raise ValueError(f"spread must lie in (0, 1), got {spread!r}")
+    lo, hi = (float(x) for x in v0)
+    if not 0.0 < lo < hi:
+        raise ValueError(f"v0 must be a range (low, high) of positive speeds [m/s], got {v0!r}")
+    base = ln_model(condition).params
+    bounds = [[base[n] * (1 - spread), base[n] * (1 + spread)] for n in SOBOL_PARAMETERS]
+    return {"num_vars": len(SOBOL_PARAMETERS) + 1, "names": [*SOBOL_PARAMETERS, "v0"],
+            "bounds": bounds + [[lo, hi]]}
+
+
+def sobol_study(n_base: int = 512, *, condition: str = "hard", seed: int = 0,
+                spread: float = SOBOL_SPREAD, v0: tuple[float, float] = SOBOL_V0,
+                executor=None) -> dict:
+    """Sobol indices of the impact peak, its time and the loading rate over the LN parameters.
+
+    Saltelli's sampling and Sobol's first-order and total indices (SALib,
+    ``sample.sobol`` and ``analyze.sobol`` without second-order terms) of
+    the outputs :data:`SOBOL_OUTPUTS`, from one measures-only
+    :func:`runimpact.sweep` of ``n_base (D + 2)`` runs (D = 14 factors:
+    :data:`SOBOL_PARAMETERS` and the touchdown velocity).
+
+    Parameters
+    ----------
+    n_base : int, optional
+        Base samples, a power of 2.
+    condition : str, optional
+        The condition whose typical values are the centres of the ranges.
+    seed : int, optional
+        Seed of the sampling and of the bootstrap confidence intervals.
+    spread, v0
+        The ranges (:func:`sobol_problem`).
+    executor : concurrent.futures.Executor, optional
+        Passed to :func:`runimpact.sweep`.
+
+    Returns
+    -------
+    dict
+        ``{"n_base", "runs", "names", "bounds", "missing": {output: runs
+        without a value}, "indices": {output: {"S1", "S1_conf", "ST",
+        "ST_conf"}: lists in ``names`` order}}``.
+
+    Raises
+    ------
+    ValueError
+        If a run fails or has no impact peak: the indices would describe a
+        different set of runs (the ranges must keep every run an impact).
+    """
+    from SALib.analyze import sobol as analyze
+    from SALib.sample import sobol as sample
+    if int(n_base) != n_base or n_base < 2 or int(n_base) & (int(n_base) - 1):
+        raise ValueError(f"n_base must be a power of 2 (>= 2), got {n_base!r}")
+    problem = sobol_problem(condition, spread, v0)
+    X = sample.sample(problem, int(n_base), calc_second_order=False, seed=seed)
+    params = {n: X[:, j] for j, n in enumerate(SOBOL_PARAMETERS)}
+    params.update({name: X[:, -1] for name in _VEL})
+    s = sweep(ln_model(condition), params, T_END, dt=DT, keep_grf=False, errors="raise",
+              executor=executor)
+    out = {"n_base": int(n_base), "runs": int(X.shape[0]), "seed": int(seed),
+           "condition": condition, "spread": float(spread), "v0": [float(x) for x in v0],
+           "names": problem["names"], "bounds": problem["bounds"], "missing": {}, "indices": {}}
+    for key, measure in SOBOL_OUTPUTS.items():
+        Y = s.measures[measure]
+        bad = int(np.count_nonzero(~np.isfinite(Y)))
+        out["missing"][key] = bad
+        if bad:
+            raise ValueError(f"{bad} of {Y.size} runs have no {measure.replace('_', ' ')}: "
+                             f"narrow the ranges (spread = {spread}, v0 = {v0})")
+        Si = analyze.analyze(problem, Y, calc_second_order=False, seed=seed)
+        out["indices"][key] = {k: [float(x) for x in Si[k]] for k in ("S1", "S1_conf", "ST", "ST_conf")}
+    return out
+
+
+def sobol_write(n_base: int = SOBOL_N_FULL, path: Path | None = None, **kwargs) -> dict:
+    """Run the full Sobol study and store it as JSON (:data:`SOBOL_FILE`)."""
+    res = sobol_study(n_base, **kwargs)
+    p = SOBOL_FILE if path is None else Path(path)
+    p.write_text(_json.dumps(res, indent=1) + "\n", encoding="utf-8")
+    return res
+
+
+def sobol_load(path: Path | None = None) -> dict:
+    """The stored full Sobol study (:func:`sobol_write`)."""
+    p = SOBOL_FILE if path is None else Path(path)
+    return _json.loads(p.read_text(encoding="utf-8"))
+
+
+def sobol_ranking(res: Mapping, output: str = "fzi", index: str = "ST") -> list[tuple[str, float]]:
+    """Factors sorted by a Sobol index of one output, largest first: ``[(name, index)]``."""
+    vals = res["indices"][output][index]
+    return sorted(zip(res["names"], vals), key=lambda kv: -kv[1])
+
+
+def sobol_damping_dominates(res: Mapping, output: str = "fzi", pairs: Sequence[int] = (1, 2)) -> bool:
+    """Nigg & Liu's "damping dominates stiffness" read from total Sobol indices.
+
+    True when, for every coupling pair ``i``, the total index of ``c_i``
+    exceeds that of ``k_i`` (each varied over the same relative range):
+    the damping explains more of the output's variance than the stiffness.
+    """
+    st = dict(zip(res["names"], res["indices"][output]["ST"]))
+    return all(st[f"c{i}"] > st[f"k{i}"] for i in pairs)
