@@ -170,29 +170,20 @@ def _norm(x):
 
 
 @_jit(inline="always")
-def _dense_coefficients(K, Q):
-    """Polynomial coefficients ``Q`` (4 x n) of the dense output of one step.
+def _dense(y, K, h, theta, out):
+    """y(t + theta h) from the stages K (7 x n) of the step [t, t + h].
 
-    ``y(t + theta h) = y + h theta (Q0 + theta (Q1 + theta (Q2 + theta Q3)))``
-    with ``Qk = sum_i K_i P[i, k]`` (the fourth-order interpolant of
-    ``solve_ivp``'s ``RK45``): computed once per step, so that each output
-    row costs ``4 n`` multiply-adds, not ``28 n``.
+    (Evaluated as written here, term by term: the stored fits of the book
+    were computed with exactly these roundings, and some fit objectives
+    amplify a change in the last bit of the output rows.)
     """
-    n = K.shape[1]
+    n = y.shape[0]
+    th1, th2, th3, th4 = theta, theta * theta, theta ** 3, theta ** 4
     for j in range(n):
-        for k in range(4):
-            s = 0.0
-            for i in range(7):
-                s += K[i, j] * _P[i, k]
-            Q[k, j] = s
-
-
-@_jit(inline="always")
-def _dense(y, Q, h, theta, out):
-    """y(t + theta h) from the dense-output coefficients ``Q`` of the step [t, t + h]."""
-    for j in range(y.shape[0]):
-        out[j] = y[j] + h * (theta * (Q[0, j] + theta * (Q[1, j] + theta * (Q[2, j]
-                                                                           + theta * Q[3, j]))))
+        s = 0.0
+        for i in range(7):
+            s += K[i, j] * (_P[i, 0] * th1 + _P[i, 1] * th2 + _P[i, 2] * th3 + _P[i, 3] * th4)
+        out[j] = y[j] + h * s
 
 
 @_jit()
@@ -236,7 +227,6 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     n_ev = 0
     peak = np.zeros(2)
     K = np.empty((7, n))
-    Q = np.empty((4, n))
     y = y0.copy()
     y_new = np.empty(n)
     y_tmp = np.empty(n)
@@ -357,14 +347,11 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
         stop = False
         t_stop = t_new
         hi = 1.0
-        have_q = False
         if in_contact and f_new <= 0.0:
-            _dense_coefficients(K, Q)
-            have_q = True
             lo, hi = 0.0, 1.0
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
-                _dense(y, Q, h, mid, y_tmp)
+                _dense(y, K, h, mid, y_tmp)
                 if grf(y_tmp, p) > 0.0:
                     lo = mid
                 else:
@@ -380,9 +367,6 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
         t_lim = t_stop if stop else t_new
         full = False
         while next_out <= t_lim + 1e-12 * dt_out and i_out < n_out - 1:
-            if not have_q:
-                _dense_coefficients(K, Q)
-                have_q = True
             theta = (next_out - t) / h
             if theta > 1.0:
                 theta = 1.0
@@ -393,9 +377,9 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                         break
                     t_out, y_out = _grow(t_out, y_out, i_out, min(n_out, max_rows))
                 t_out[i_out] = next_out
-                _dense(y, Q, h, theta, y_out[i_out])
+                _dense(y, K, h, theta, y_out[i_out])
             else:
-                _dense(y, Q, h, theta, y_g)
+                _dense(y, K, h, theta, y_g)
                 g_out[i_out] = grf(y_g, p)
                 if acc_col >= 0:
                     rhs(0.0, y_g, p, d_g)
@@ -412,7 +396,7 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                 if i_out >= t_out.shape[0]:
                     t_out, y_out = _grow(t_out, y_out, i_out, n_out)
                 t_out[i_out] = t_stop
-                _dense(y, Q, h, hi, y_out[i_out])   # the state the bisection found
+                _dense(y, K, h, hi, y_out[i_out])   # the state the bisection found
                 i_out += 1
             status = 1
             break
@@ -806,7 +790,8 @@ def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, thres
     largest force, and, with ``has_a``, the peak deceleration ``max(-a)``
     and its time (:func:`~runimpact.metrics.max_deceleration`).  NaN where
     :mod:`runimpact.metrics` would refuse the curve (non-finite, no positive
-    force, mostly negative, a stance longer than :data:`MAX_STANCE_TIME`).
+    force, mostly negative, a stance longer than :data:`MAX_STANCE_TIME`),
+    except the largest force, which is reported for any finite curve.
     """
     for k in range(out.shape[0]):
         out[k] = np.nan
