@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+from pathlib import Path
 import subprocess
 import sys
 
@@ -87,10 +88,10 @@ def test_planned_chapters(targets):
     assert "unplanned" not in chapters.values()
     assert chapters["nl99.sweep.fzi_range"] == "liu-nigg"
     assert chapters["ln00.hard.impact_peak"] == "liu-nigg"
-    assert chapters["review.fig2.impact_peak"] == "multi-body"
+    assert chapters["review.fig2.impact_peak"] == "active-models"
     assert chapters[CLAIM_ID] == "one-body"
     assert chapters["wright98.pendulum.setup"] == "shoes"
-    assert chapters["mh09.shoe.slopes"] == "miller-hamill"
+    assert chapters["mh09.shoe.slopes"] == "tibial-loading"
     assert chapters["akyy12.objective"] == "pin-linked"
 
 
@@ -414,7 +415,41 @@ def test_find_targets_missing(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
     with pytest.raises(FileNotFoundError, match="--targets"):
-        scorecard.find_targets()
+        scorecard.find_targets(packaged=False)
+    # Outside the repository the package's copy of the shared table is used.
+    assert scorecard.find_targets() == scorecard.PACKAGED_SHARED_TARGETS
+
+
+def _rows(path):
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_packaged_targets_hold_every_shared_row():
+    """The package's copy agrees with the shared table row for row (scripts/sync-targets)."""
+    shared_path = scorecard.find_targets(packaged=False)
+    assert shared_path != scorecard.PACKAGED_SHARED_TARGETS
+    shared, packaged = _rows(shared_path), _rows(scorecard.PACKAGED_SHARED_TARGETS)
+    assert packaged == shared, (
+        "src/runimpact/book/reproduction-targets.csv is out of date with the shared targets "
+        "table: run scripts/sync-targets")
+    own = _rows(scorecard.PROJECT_TARGETS)
+    assert own and not {r["id"] for r in own} & {r["id"] for r in shared}
+    # The package's setuptools data include it.
+    pyproject = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text(encoding="utf-8")
+    assert '"book/*.csv"' in pyproject
+
+
+def test_targets_without_the_shared_table(tmp_path, monkeypatch):
+    """Outside the repository (no ../shared) the scorecard reads every target from the package."""
+    in_repo = scorecard.load_targets()
+    monkeypatch.delenv(scorecard.TARGETS_ENV, raising=False)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(scorecard, "_repo_root", lambda: tmp_path)
+    outside = scorecard.load_targets()
+    assert outside == in_repo
+    assert scorecard.published("nl99.hard.impact_peak") == scorecard.parse_published(
+        scorecard.target("nl99.hard.impact_peak"))
 
 
 def test_project_targets(tmp_path):

@@ -5,10 +5,15 @@ quantity, published, unit, kind, note``) lists every number, range and claim
 of the reproduced studies.  It is shared, read-only material beside the
 repository.  Targets the project adds itself (published numbers the shared
 table does not list) live in the package's own targets file,
-``src/runimpact/targets.csv`` (:data:`PROJECT_TARGETS`), with the same
+``runimpact/book/targets.csv`` (:data:`PROJECT_TARGETS`), with the same
 columns; :func:`load_targets` reads both, shared rows first, and an id may
 appear only once across the two, so every published number still has one
-source.  Study functions, decorated with
+source.  So that the scorecard and the chapters also run outside the
+repository (after ``pip install`` of the package, with no ``../shared``), the
+package ships a copy of the shared table, ``runimpact/book/reproduction-targets.csv``
+(:data:`PACKAGED_SHARED_TARGETS`), which :func:`find_targets` falls back on;
+``tests/test_scorecard.py`` checks that it agrees with the shared table row
+for row (``scripts/sync-targets`` copies it).  Study functions, decorated with
 :func:`reproduces`, compute the library's value of one or more targets;
 :func:`compute` runs them **when the scorecard is made** (nothing reproduced
 is stored) and returns one :class:`Entry` per target.
@@ -123,6 +128,8 @@ TARGETS_ENV = "RUNIMPACT_TARGETS"
 TARGET_COLUMNS = ("id", "source", "where", "quantity", "published", "unit", "kind", "note")
 #: The project's own targets file (same columns), read with the shared one.
 PROJECT_TARGETS = Path(__file__).resolve().with_name("targets.csv")
+#: The package's copy of the shared targets file, used where that is not found.
+PACKAGED_SHARED_TARGETS = Path(__file__).resolve().with_name(TARGETS_FILENAME)
 #: Kinds of target.
 KINDS = ("number", "range", "claim", "curve")
 
@@ -154,18 +161,23 @@ def _repo_root() -> Path:
     return Path(__file__).resolve().parents[3]
 
 
-def find_targets(path: str | os.PathLike | None = None) -> Path:
+def find_targets(path: str | os.PathLike | None = None, *, packaged: bool = True) -> Path:
     """Locate the targets file.
 
     Order: ``path`` if given; else the environment variable
     ``RUNIMPACT_TARGETS``; else ``../shared/reproduction-targets.csv``
     relative to the current directory or any of its parents; else the same
-    relative to the repository root of this package or any of its parents.
+    relative to the repository root of this package or any of its parents;
+    else (``packaged=True``) the package's copy of the shared table,
+    :data:`PACKAGED_SHARED_TARGETS`.
 
     Parameters
     ----------
     path : str or path-like, optional
         Explicit location of the targets file.
+    packaged : bool, optional
+        Fall back on the package's copy when no shared file is found
+        (default ``True``); ``False`` raises instead.
 
     Returns
     -------
@@ -187,6 +199,8 @@ def find_targets(path: str | os.PathLike | None = None) -> Path:
     found, searched = find_shared(TARGETS_FILENAME)
     if found is not None:
         return found
+    if packaged and PACKAGED_SHARED_TARGETS.is_file():
+        return PACKAGED_SHARED_TARGETS
     raise FileNotFoundError(
         f"no targets file {TARGETS_FILENAME!r}: pass a path (--targets PATH), set "
         f"{TARGETS_ENV}, or place it in ../shared/ of the working directory or of the "
@@ -348,17 +362,17 @@ PLANNED_BY_SOURCE = {
     "nigg-liu-1999": "liu-nigg",
     "liu-nigg-2000": "liu-nigg",
     "wright-et-al-1998": "shoes",
-    "miller-hamill-2009": "miller-hamill",
+    "miller-hamill-2009": "tibial-loading",
     "allen-king-yeadon-2012": "pin-linked",
 }
 #: Planned chapter of the review's targets, by id (the review spans chapters).
 PLANNED_BY_ID = {
-    "review.fig2.impact_peak": "multi-body",
-    "review.fig2.active_peak": "multi-body",
+    "review.fig2.impact_peak": "active-models",
+    "review.fig2.active_peak": "active-models",
     "review.claim.one_body_single_peak": "one-body",
     "review.claim.ln_incorrect": "liu-nigg",
     "review.claim.passive_shoe_dependent": "multi-body",
-    "review.claim.active_constant_force": "multi-body",
+    "review.claim.active_constant_force": "active-models",
 }
 _REVIEW = "nikooyan-zadpoor-2011"
 
@@ -369,7 +383,7 @@ def planned_chapter(target: Target) -> str:
     By id for the review (``nikooyan-zadpoor-2011``: ``one-body`` or
     ``multi-body``, and ``liu-nigg`` for its claim about the LN model), else
     by source: Nigg & Liu 1999 and Liu & Nigg 2000 -> ``liu-nigg``, Wright
-    et al. -> ``shoes``, Miller & Hamill -> ``miller-hamill``, Allen et al.
+    et al. -> ``shoes``, Miller & Hamill -> ``tibial-loading``, Allen et al.
     -> ``pin-linked``.
     """
     if target.id in PLANNED_BY_ID:

@@ -92,6 +92,7 @@ References
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
@@ -103,7 +104,7 @@ from ..catalogue import model as catalogue_model
 from ..constants import G
 from ..book import scorecard
 from ..models import MSDModel, with_gravity
-from ..simulate import SimulationResult, simulate, sweep
+from ..simulate import PhysicsWarning, SimulationResult, simulate, sweep
 from ..checks import nonnegative as _nonnegative, positive as _positive
 
 __all__ = [
@@ -138,7 +139,11 @@ __all__ = [
     "KINDS",
     "TwoPeakMap",
     "two_peak_map",
+    "threshold_by_touchdown",
+    "LowestThreshold",
+    "lowest_threshold",
     "TwoBodyExplorer",
+    "comparison",
 ]
 
 #: Simulated time after touchdown [s]: long enough for every take-off of the
@@ -943,6 +948,43 @@ def first_two_peaks(m: MSDModel, param: str, lo: float, hi: float, *, n: int = 2
     return Threshold(param, b, (a, b), values, has)
 
 
+def threshold_by_touchdown(m: MSDModel, param: str, lo: float, hi: float,
+                           velocities: Sequence[float], *, n: int = 25, log: bool = True,
+                           xtol: float = 1e-3, t_end: float = T_END, dt: float = DT) -> list:
+    """:func:`first_two_peaks` for several touchdown velocities of the whole body.
+
+    Every body of ``m`` starts at the same downward velocity ``v`` (the
+    assumption of the catalogue's Kim et al. and Mizrahi & Susak models,
+    whose papers' velocities are not in the review).
+
+    Parameters
+    ----------
+    m : runimpact.models.MSDModel
+    param : str
+        The varied parameter (SI units).
+    lo, hi : float
+        Scan range of ``param``.
+    velocities : sequence of float
+        Touchdown velocities, downward positive [m/s].
+    n, log, xtol, t_end, dt
+        As :func:`first_two_peaks`.
+
+    Returns
+    -------
+    list of (float, Threshold)
+        ``(v, threshold)`` for each velocity.
+    """
+    vs = [float(v) for v in velocities]
+    if not vs or any(not math.isfinite(v) or v <= 0 for v in vs):
+        raise ValueError(f"velocities must be positive and finite, got {velocities!r}")
+    out = []
+    for v in vs:
+        mv = m.with_params(**{name: v for name in m.touchdown_velocity})
+        out.append((v, first_two_peaks(mv, param, lo, hi, n=n, log=log, xtol=xtol,
+                                       t_end=t_end, dt=dt)))
+    return out
+
+
 #: Meaning of :attr:`TwoPeakMap.kind`.
 KINDS = {0: "one peak", 1: "impact peak below the active peak", 2: "impact peak above the active peak",
          3: "lower mass bounces off the ground"}
@@ -1032,6 +1074,117 @@ def two_peak_map(m: MSDModel, x_param: str, x_values, y_param: str, y_values, *,
     shape = Y.shape
     return TwoPeakMap(x_param, y_param, x, y, kind.reshape(shape), imp.reshape(shape),
                       act.reshape(shape), ims.reshape(shape))
+
+
+@dataclass(frozen=True)
+class LowestThreshold:
+    """The smallest ``x`` at which a model makes two peaks, over a range of ``y``.
+
+    Attributes
+    ----------
+    x_param, y_param : str
+        Parameter names (SI units, or ``"ratio"`` [-]).
+    y : float
+        The row of the smallest threshold (on the refined grid).
+    threshold : Threshold
+        :func:`first_two_peaks` in ``x`` at that ``y``, bisected.
+    coarse : TwoPeakMap
+        The map over every ``y`` that located the minimum.
+    fine : TwoPeakMap
+        The refined map around it (rows ``y_step`` apart).
+    lost_above : float or None
+        At that ``y``, the first ``x`` of the coarse map above the threshold
+        whose curve has no impact peak again (the condition is not monotonic
+        in ``x``: on a stiff ground element the lower mass bounces off); None
+        if the peak persists to the end of the map.
+    """
+
+    x_param: str
+    y_param: str
+    y: float
+    threshold: Threshold
+    coarse: TwoPeakMap
+    fine: TwoPeakMap
+    lost_above: float | None
+
+    @property
+    def x(self) -> float:
+        """The smallest threshold [unit of ``x_param``]."""
+        return self.threshold.value
+
+
+def lowest_threshold(m: MSDModel, x_param: str, x_lo: float, x_hi: float, y_param: str,
+                     y_values, *, n: int = 120, y_step: float | None = None, n_fine: int = 120,
+                     xtol: float = 1e-3, t_end: float = T_END, dt: float = DT) -> LowestThreshold:
+    """Find the smallest ``x`` (over every ``y``) at which the GRF makes two peaks.
+
+    Three steps: a map over ``y_values`` and ``n`` geometrically spaced ``x``
+    (:func:`two_peak_map`) locates the row with the smallest first two-peak
+    ``x``; a second map, on rows ``y_step`` apart within one coarse row of it
+    and ``n_fine`` values of ``x`` within one coarse ``x`` step of it, refines
+    the row; :func:`first_two_peaks` then bisects ``x`` on that row.  The
+    threshold curve has a kink at its minimum, so a coarse grid misses it
+    by one grid step in ``x``.
+
+    Parameters
+    ----------
+    m : runimpact.models.MSDModel
+    x_param, y_param : str
+        Parameter names (SI units) or ``"ratio"`` [-].
+    x_lo, x_hi : float
+        Range of ``x`` (positive, ``x_lo < x_hi``), its unit.
+    y_values : array_like
+        Coarse rows (increasing).
+    n, n_fine : int, optional
+        Values of ``x`` in the coarse and the fine map.
+    y_step : float, optional
+        Spacing of the fine rows (default a quarter of the coarse spacing).
+    xtol : float, optional
+        Relative width of the final bracket in ``x`` [-].
+    t_end, dt : float, optional
+        Simulated time and output interval [s].
+
+    Returns
+    -------
+    LowestThreshold
+
+    Raises
+    ------
+    ValueError
+        For a bad range, or when no point of the coarse map makes two peaks.
+    """
+    x_lo, x_hi = float(x_lo), float(x_hi)
+    if not (0 < x_lo < x_hi and math.isfinite(x_hi)):
+        raise ValueError(f"x_lo and x_hi must be positive and finite with x_lo < x_hi, "
+                         f"got {x_lo!r}, {x_hi!r}")
+    y = np.asarray(y_values, dtype=float)
+    if y.ndim != 1 or y.size < 2 or np.any(np.diff(y) <= 0):
+        raise ValueError("y_values must be at least two increasing values")
+    xs = np.geomspace(x_lo, x_hi, int(n))
+    coarse = two_peak_map(m, x_param, xs, y_param, y, t_end=t_end, dt=dt)
+    first = coarse.first_x()
+    if np.all(np.isnan(first)):
+        raise ValueError(f"no point of the map makes two peaks; widen the range of {x_param!r}")
+    j = int(np.nanargmin(first))
+    dy = float(np.min(np.diff(y)))
+    step = dy / 4 if y_step is None else _positive("y_step", y_step)
+    y_fine = np.arange(max(y[0], y[j] - dy), min(y[-1], y[j] + dy) + step / 2, step)
+    ratio = xs[1] / xs[0]
+    x_fine = np.geomspace(first[j] / ratio ** 2, first[j] * ratio, int(n_fine))
+    fine = two_peak_map(m, x_param, x_fine, y_param, y_fine, t_end=t_end, dt=dt)
+    ff = fine.first_x()
+    if np.all(np.isnan(ff)):      # cannot happen unless the map is inconsistent
+        raise RuntimeError("the refined map lost the two-peak region")
+    jf = int(np.nanargmin(ff))
+    y_best = float(y_fine[jf])
+    th = first_two_peaks(m, x_param, float(x_fine[0]), float(x_fine[-1]), n=int(n_fine), log=True,
+                         xtol=xtol, t_end=t_end, dt=dt, **{y_param: y_best})
+    # Where the peak is lost again along the nearest coarse row.
+    row = coarse.kind[j]
+    has = (row == 1) | (row == 2)
+    above = np.flatnonzero(~has & (xs > first[j]))
+    lost = float(xs[above[0]]) if above.size else None
+    return LowestThreshold(x_param, y_param, y_best, th, coarse, fine, lost)
 
 
 # ---------------------------------------------------------------------------
@@ -1135,3 +1288,82 @@ class TwoBodyExplorer:
         return {"x": 1e3 * t, "curves": {"vertical GRF": f / self.body_weight},
                 "metrics": dict(zip(self.METRICS, (s.impact_bw, s.impact_ms, s.active_bw, s.active_ms,
                                                    s.stance_ms, s.touchdown_bw, zeta1)))}
+
+
+# ---------------------------------------------------------------------------
+# published vs reproduced
+# ---------------------------------------------------------------------------
+
+_TITLES = {"mizrahi-susak": "Mizrahi & Susak", "ozguven-berme": "Özgüven & Berme",
+           "derrick": "Derrick et al.", "kim": "Kim et al.", "yue-mester-3": "Yue & Mester"}
+
+
+def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
+    """The chapter's published-vs-reproduced rows (:class:`runimpact.book.report.ComparisonRow`).
+
+    What the review (sections 2.2, 2.2.2, eq 10, Table 2) and Derrick et
+    al.'s original quantify for these models, against the simulations of
+    this module, each with its verdict: the stated mass ratios against
+    Table 2 (:func:`mass_ratio_check`), Özgüven & Berme's ``c2`` from eq 10
+    (:func:`eq10_check`), Derrick et al.'s measured ranges
+    (:func:`derrick_comparison`), Kim et al.'s printed ``k1``
+    (:func:`static_compression`), Yue & Mester's wobbling-mass statement
+    (:func:`upper_body_load`, a landing) and the review's "impact and active
+    peak" statement for each model as published.
+
+    Returns
+    -------
+    list of ComparisonRow
+    """
+    from ..book.report import ComparisonRow
+
+    rows = []
+    for c in mass_ratio_check():
+        rows.append(ComparisonRow(_TITLES[c["model"]], "review 2.2.2: " + c["statement"],
+                                  f"{c['stated']:.4g}", f"{c['printed']:.4g} (Table 2)",
+                                  "consistent" if c["agrees"] else "inconsistent", c["note"]))
+    chk = eq10_check()
+    rows.append(ComparisonRow(_TITLES["ozguven-berme"], "review eq 10: c2 with ζ = 0.5",
+                              f"{chk['printed'] / 1e3:.2f} kN s/m",
+                              f"{chk['uncoupled'] / 1e3:.3f} kN s/m",
+                              "reproduced" if round(chk["uncoupled"] / 1e3, 2) == chk["printed"] / 1e3
+                              else "differs",
+                              "with ω = √(k2/m2), not a coupled mode of the two-body model"))
+    der, der_rows = derrick_comparison(t_end=t_end, dt=dt)
+    for r in der_rows:
+        rows.append(ComparisonRow(_TITLES["derrick"], "original: measured " + r["quantity"],
+                                  f"{r['low']:g}–{r['high']:g}",
+                                  format(r["model"], ".0f" if "ms" in r["quantity"] else ".2f"),
+                                  "inside" if r["inside"] else "outside",
+                                  "model as published (touchdown 0.73 / 0.66 m/s)"))
+    kim = catalogue_model("kim")
+    sag = static_compression(kim)
+    rows.append(ComparisonRow(_TITLES["kim"], f"Table 2: k1 = {kim.params['k1'] / 1e3:g} kN/m",
+                              "carries the body", f"static compression {sag:.1f} m", "implausible",
+                              "a typo (inferred); the chapter simulates two readings"))
+    upper = {shoe: upper_body_load(shoe, dt=dt) for shoe in ("hard", "soft")}
+    for shoe, d in upper.items():
+        d3, d4 = d["yue-mester-3"], d["liu-nigg"]
+        rows.append(ComparisonRow(
+            _TITLES["yue-mester-3"],
+            f"review 2.2: the wobbling mass 'considerably reduces the loads' of the upper rigid mass "
+            f"({shoe} shoe)", "considerable reduction",
+            f"force {100 * (d4['force'] / d3['force'] - 1):+.1f} %, deceleration "
+            f"{100 * (d4['deceleration'] / d3['deceleration'] - 1):+.0f} %", "partly",
+            "in a landing, not the whole-body vibration of the original (see the vibrations chapter)"))
+    readings = mizrahi_readings("A", t_end=t_end, dt=dt) + mizrahi_readings("B", t_end=t_end, dt=dt)
+    oz = {z: s_ for z, _, _, s_ in ozguven_cases((0.3,), t_end=t_end, dt=dt)}
+    with warnings.catch_warnings():
+        # The printed k1 lets the body sink more than a metre: the row above says so.
+        warnings.simplefilter("ignore", PhysicsWarning)
+        kim_pr = run(kim, t_end=t_end, dt=dt)[1]
+    two = {"Mizrahi & Susak (any reading)": any(rd.summary.two_peaks for rd in readings),
+           "Özgüven & Berme (ζ1 = 0.3)": oz[0.3].two_peaks, "Derrick et al.": der.two_peaks,
+           "Kim et al. (printed k1)": kim_pr.two_peaks,
+           "Yue & Mester (hard shoe)": upper["hard"]["yue-mester-3"]["summary"].two_peaks}
+    rows.append(ComparisonRow("all five", "review 2.2: multi-body models give an impact and an "
+                              "active peak", "two peaks",
+                              ", ".join(f"{k}: {'yes' if v else 'no'}" for k, v in two.items()),
+                              "for every model" if all(two.values()) else "not for every model",
+                              "each model as published"))
+    return rows
