@@ -242,8 +242,12 @@ def test_sweep_progress_is_reported_and_an_interrupt_stops_it_between_chunks():
 
 
 def test_ctrl_c_stops_a_long_sweep_promptly(tmp_path):
+    # Python raises KeyboardInterrupt on SIGINT only if SIGINT was not ignored when it
+    # started, and a background job of a non-interactive shell (a CI runner, say) starts
+    # with SIGINT ignored: restore the default handler, as an interactive session has it.
     script = textwrap.dedent("""
-        import sys, time, numpy as np, runimpact as ri
+        import signal, sys, time, numpy as np, runimpact as ri
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         m = ri.model("liu-nigg")
         ri.sweep(m, {"k1": [6e3, 7e3]})                     # compile first
         print("ready", flush=True)
