@@ -274,6 +274,19 @@ LIU_NIGG_ONE_BODY_SOURCE = pinned('''
         return a * 1.0 if b == 1.0 else a ** b
 
 
+    def _logp(a):
+        return math.log(a) if a > 0.0 else 0.0
+
+
+    def _powl(a, la, b):
+        if b == 1.0:
+            return a * 1.0
+        e = b * la
+        if a > 0.0 and a < math.inf and e < 709.0:
+            return math.exp(e)
+        return a ** b
+
+
     def rhs(t, y, p, dy):
         _y0 = y[0]
         _y1 = y[1]
@@ -288,7 +301,8 @@ LIU_NIGG_ONE_BODY_SOURCE = pinned('''
         _p8 = p[8]
         dy[0] = _y1
         _c0 = _fmax(0, _y0)
-        dy[1] = (_p0*_p8 - _fmax(0, _p1*(_pow(_c0, _p3)*_p2 + _pow(_c0, _p5)*_p4*_pow(_y1, _p6))))/_p0
+        _c1 = _logp(_c0)
+        dy[1] = (_p0*_p8 - _fmax(0, _p1*(_p2*_powl(_c0, _c1, _p3) + _p4*_pow(_y1, _p6)*_powl(_c0, _c1, _p5))))/_p0
 
     def grf(y, p):
         _y0 = y[0]
@@ -303,7 +317,8 @@ LIU_NIGG_ONE_BODY_SOURCE = pinned('''
         _p7 = p[7]
         _p8 = p[8]
         _c0 = _fmax(0, _y0)
-        _out = _fmax(0, _p1*(_pow(_c0, _p3)*_p2 + _pow(_c0, _p5)*_p4*_pow(_y1, _p6)))
+        _c1 = _logp(_c0)
+        _out = _fmax(0, _p1*(_p2*_powl(_c0, _c1, _p3) + _p4*_pow(_y1, _p6)*_powl(_c0, _c1, _p5)))
         return _out
 
     def outputs(y, p, out):
@@ -319,9 +334,10 @@ LIU_NIGG_ONE_BODY_SOURCE = pinned('''
         _p7 = p[7]
         _p8 = p[8]
         _c0 = _fmax(0, _y0)
-        _c1 = _fmax(0, _p1*(_pow(_c0, _p3)*_p2 + _pow(_c0, _p5)*_p4*_pow(_y1, _p6)))
-        out[0] = _c1
-        out[1] = _c1
+        _c1 = _logp(_c0)
+        _c2 = _fmax(0, _p1*(_p2*_powl(_c0, _c1, _p3) + _p4*_pow(_y1, _p6)*_powl(_c0, _c1, _p5)))
+        out[0] = _c2
+        out[1] = _c2
 ''')
 
 
@@ -597,6 +613,53 @@ def test_printer_power_is_bitwise_the_power(e, how):
             got = f(x, 0.0, e)
         assert (math.isnan(got) and math.isnan(want)) or (
             got == want and math.copysign(1.0, got) == math.copysign(1.0, want)), (x, e, got, want)
+
+
+# Two parameter exponents of one base (the contact laws' x^b and x^d) share
+# the base's logarithm: _powl(x, _logp(x), e) is exp(e log x) for finite
+# x > 0 (a few units in the last place from x ** e), and exactly x ** e for
+# every other base and for e = 1.
+W = sm.Symbol("w", real=True)
+
+
+def shared_power_grf(how):
+    """``f(x, b, d)``: ``x^b + 2 x^d`` generated with one logarithm of ``x``."""
+    system = System(q=[X], u=[Y], qdd=[sm.Integer(0)], outputs={"grf": X ** Z + 2 * X ** W},
+                    params=[Z, W])
+    source = codegen.generate_source(system)
+    grf = (codegen.compile_system(system).grf if how == "compiled" else pure_python(source)[1])
+    return source, lambda x, b, d: float(grf(np.array([x, 0.0]), np.array([b, d])))
+
+
+def test_shared_log_power_text():
+    source, _ = shared_power_grf("pure_python")
+    grf = source.split("def grf(y, p):\n")[1]
+    assert "    _c0 = _logp(_y0)\n" in grf                  # one logarithm ...
+    assert "_powl(_y0, _c0, _p0)" in grf and "_powl(_y0, _c0, _p1)" in grf   # ... read twice
+    assert "_pow(" not in grf.split("def outputs")[0]
+    # A base with one exponent keeps its power call (no logarithm to share).
+    one = codegen.generate_source(single_output_system(X ** Z + Y ** Z))
+    assert "_logp" not in one and "_powl" not in one
+
+
+@pytest.mark.parametrize("how", ["compiled", "pure_python"])
+@pytest.mark.parametrize("b, d", [(1.38, 0.75), (1.56, 0.73), (1.0, 0.75), (2.0, 1.0), (0.0, 3.5),
+                                  (-1.0, 0.5), (math.nan, 0.75)])
+def test_shared_log_power_is_the_power(b, d, how):
+    _, f = shared_power_grf(how)
+    for x in POW_BASES:
+        with np.errstate(all="ignore"):
+            want = float(np.float64(x) ** np.float64(b) + 2.0 * np.float64(x) ** np.float64(d))
+            exact = (not (0.0 < x < math.inf)) or b == 1.0 and d == 1.0
+            got = f(x, b, d)
+        if math.isnan(want):
+            assert math.isnan(got), (x, b, d, got)
+        elif exact or math.isinf(want):
+            assert got == want, (x, b, d, got, want)
+        else:
+            # exp(e log x): relative error about |e log x| times the unit roundoff
+            tol = 8 * np.finfo(float).eps * (1.0 + max(abs(b), abs(d)) * abs(math.log(x)))
+            assert got == pytest.approx(want, rel=tol, abs=0.0), (x, b, d, got, want)
 
 
 # ======================================================================

@@ -84,6 +84,17 @@ class _NumbaPrinter(PythonCodePrinter):
             return super()._print_Pow(expr, rational=rational)
         return f"_pow({self._print(expr.base)}, {self._print(expr.exp)})"
 
+    # Powers of one base with two or more parameter exponents (the contact
+    # laws' x^b and x^d) share the logarithm of the base (:func:`_shared_logs`):
+    # ``_powl(x, log x, e)`` is x for e = 1, exp(e log x) for a finite x > 0
+    # (unless that overflows), and x ** e otherwise (zero, negative, NaN and
+    # infinite bases, NaN exponents, overflow: exactly as ``**``).
+    def _print_PowL(self, expr):
+        return "_powl({}, {}, {})".format(*(self._print(a) for a in expr.args))
+
+    def _print_LogP(self, expr):
+        return f"_logp({self._print(expr.args[0])})"
+
 
 # Helpers of the generated source (compiled and inlined by Numba; plain
 # Python when the source is executed without Numba).  Only those a source
@@ -107,6 +118,19 @@ def _heaviside(a, h0):
 
 def _pow(a, b):
     return a * 1.0 if b == 1.0 else a ** b
+
+
+def _logp(a):
+    return math.log(a) if a > 0.0 else 0.0
+
+
+def _powl(a, la, b):
+    if b == 1.0:
+        return a * 1.0
+    e = b * la
+    if a > 0.0 and a < math.inf and e < 709.0:
+        return math.exp(e)
+    return a ** b
 '''
 
 
@@ -160,7 +184,7 @@ def evaluate(y, p, outs, deriv):
 """
 
 
-_HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside", "_pow")
+_HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside", "_pow", "_logp", "_powl")
 
 
 def helper_source(body: str) -> str:
@@ -177,7 +201,43 @@ def jit_helpers(namespace: dict) -> None:
             namespace[name] = numba.njit(inline="always")(namespace[name])
 
 
+class PowL(sm.Function):
+    """``PowL(x, LogP(x), e)``: x^e computed as exp(e log x) (printed as ``_powl``)."""
+
+
+class LogP(sm.Function):
+    """``LogP(x)``: log x for x > 0, else 0 (printed as ``_logp``; only read by ``PowL``)."""
+
+
+def _shared_logs(exprs):
+    """``exprs`` with the parameter-exponent powers of a shared base as :class:`PowL`.
+
+    A base raised to two or more different non-numeric exponents across
+    ``exprs`` (Liu & Nigg's a x^b + c x^d v^e: x^b and x^d) is given one
+    logarithm, which common-subexpression elimination then computes once:
+    one ``log`` and two ``exp`` instead of two ``pow`` calls (about 40 %
+    less time).  exp(e log x) differs from ``x ** e`` by a few units in the
+    last place (relative error about |e log x| 1e-16); zero, negative,
+    infinite and NaN bases, NaN exponents, e = 1 and results beyond
+    exp(709) give exactly ``x ** e``'s result.  Bases with one exponent are
+    left as they are.  (The mass-matrix printer, :class:`_MMPrinter`, does
+    not do this: its powers print as ``**``.)
+    """
+    powers = set()
+    for e in exprs:
+        powers |= {a for a in sm.sympify(e).atoms(sm.Pow) if not a.exp.is_Number}
+    by_base: dict = {}
+    for pw in powers:
+        by_base.setdefault(pw.base, set()).add(pw.exp)
+    shared = {pw: PowL(pw.base, LogP(pw.base), pw.exp) for pw in powers
+              if len(by_base[pw.base]) > 1}
+    if not shared:
+        return list(exprs)
+    return [sm.sympify(e).xreplace(shared) for e in exprs]
+
+
 def _lines(printer, targets, exprs, indent="    "):
+    exprs = _shared_logs(exprs)
     temps, reduced = sm.cse(exprs, symbols=sm.numbered_symbols("_c"), optimizations="basic")
     out = [f"{indent}{printer.doprint(v)} = {printer.doprint(e)}" for v, e in temps]
     for tgt, e in zip(targets, reduced):

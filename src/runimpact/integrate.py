@@ -173,20 +173,19 @@ def _norm(x):
 
 
 @_jit(inline="always")
-def _dense(y, K, h, theta, out):
-    """y(t + theta h) from the stages K (7 x n) of the step [t, t + h].
+def _dense(y, Q, theta, out):
+    """y(t + theta h) from the dense-output polynomial Q of the step [t, t + h].
 
-    (Evaluated as written here, term by term: the stored fits of the book
-    were computed with exactly these roundings, and some fit objectives
-    amplify a change in the last bit of the output rows.)
+    ``Q[k, j] = h sum_i K[i, j] P[i, k]`` (computed once per accepted step
+    from its stages K; row 1 of P is zero), evaluated by Horner's rule:
+    ``y + theta (Q0 + theta (Q1 + theta (Q2 + theta Q3)))``, four
+    multiply-adds per component.  Every output row of both of
+    :func:`_dopri5_core`'s modes is evaluated this way, so their grid states
+    are the same numbers.
     """
     n = y.shape[0]
-    th1, th2, th3, th4 = theta, theta * theta, theta ** 3, theta ** 4
     for j in range(n):
-        s = 0.0
-        for i in range(7):
-            s += K[i, j] * (_P[i, 0] * th1 + _P[i, 1] * th2 + _P[i, 2] * th3 + _P[i, 3] * th4)
-        out[j] = y[j] + h * s
+        out[j] = y[j] + theta * (Q[0, j] + theta * (Q[1, j] + theta * (Q[2, j] + theta * Q[3, j])))
 
 
 #: Internal status of :func:`_dopri5_core`: the output arrays are full (never
@@ -212,8 +211,8 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     every grid row ``i`` the GRF goes to ``g_out[i]``, with ``acc_col >= 0``
     the state derivative ``acc_col`` (``rhs(0, y, p)``, as :func:`evaluate`
     computes it) to ``a_out[i]``, and ``y_max`` receives the largest value
-    of every state component over the grid rows (it must start at
-    ``-inf``).  Both modes take the same steps and evaluate the same dense
+    of every coordinate (the first half of the state) over the grid rows
+    (it must start at ``-inf``; its velocity entries are left as they are).  Both modes take the same steps and evaluate the same dense
     output, so their grid states are the same numbers.  The last returned
     value is the number of rows written (states or grid rows).
 
@@ -235,6 +234,7 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     n_ev = 0
     peak = np.zeros(2)
     K = np.empty((7, n))
+    Q = np.empty((4, n))
     y = y0.copy()
     y_new = np.empty(n)
     y_tmp = np.empty(n)
@@ -250,7 +250,7 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
         if acc_col >= 0:
             rhs(0.0, y, p, d_g)
             a_out[0] = d_g[acc_col]
-        for j in range(n):
+        for j in range(n // 2):
             y_max[j] = max(y_max[j], y[j])     # branch-free: a branch here costs 3x
     for j in range(n):
         if not np.isfinite(y[j]):
@@ -306,11 +306,15 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
         if t + h > t_end:
             h = t_end - t
         for s in range(1, 6):
+            # (row by row over the stages, each row a vector loop over the
+            # state: every component gets the same operations in the same
+            # order as a sum over the stages, so the same bits)
             for j in range(n):
-                acc = y[j]
-                for r in range(s):
-                    acc += h * _A[s, r] * K[r, j]
-                y_tmp[j] = acc
+                y_tmp[j] = y[j]
+            for r in range(s):
+                c = h * _A[s, r]
+                for j in range(n):
+                    y_tmp[j] += c * K[r, j]
             # (one view per stage, made once: a view taken here, or an element
             # taken from a tuple of them, costs reference counting per call)
             ts = t + _C[s] * h
@@ -325,18 +329,22 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
             else:
                 rhs(ts, y_tmp, p, K5)
         for j in range(n):
-            acc = y[j]
-            for r in range(6):
-                acc += h * _B[r] * K[r, j]
-            y_new[j] = acc
+            y_new[j] = y[j]
+        for r in range(6):
+            c = h * _B[r]
+            for j in range(n):
+                y_new[j] += c * K[r, j]
         rhs(t + h, y_new, p, K6)
         nfev += 6
         finite = True
         for j in range(n):
-            e = 0.0
-            for r in range(7):
-                e += _E[r] * K[r, j]
-            err[j] = h * e
+            err[j] = 0.0
+        for r in range(7):
+            c = _E[r]
+            for j in range(n):
+                err[j] += c * K[r, j]
+        for j in range(n):
+            err[j] = h * err[j]
             scale[j] = atol + max(abs(y[j]), abs(y_new[j])) * rtol
             if not (np.isfinite(y_new[j]) and np.isfinite(K[6, j])):
                 finite = False
@@ -362,6 +370,14 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
             continue
         # Accepted step [t, t + h].
         t_new = t + h
+        # The step's dense-output polynomial Q (see _dense; written out here:
+        # an array passed to an inlined function costs reference counting).
+        for k in range(4):
+            for j in range(n):
+                acc = K[0, j] * _P[0, k]
+                for i in range(2, 7):
+                    acc += K[i, j] * _P[i, k]
+                Q[k, j] = h * acc
         f_new = grf(y_new, p)
         if f_new > peak[0]:
             peak[0] = f_new
@@ -373,7 +389,7 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
             lo, hi = 0.0, 1.0
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
-                _dense(y, K, h, mid, y_tmp)
+                _dense(y, Q, mid, y_tmp)
                 if grf(y_tmp, p) > 0.0:
                     lo = mid
                 else:
@@ -390,7 +406,7 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
         full = False
         more = False
         # The grid rows of this step.  Two loops, and the dense output
-        # (_dense's formula, the same roundings) written out in each: an
+        # (_dense's Horner rule, the same roundings) written out in each: an
         # array passed to an inlined function costs atomic reference
         # counting at every row.
         if store:
@@ -405,13 +421,9 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                         more = True
                     break
                 t_out[i_out] = next_out
-                th1, th2, th3, th4 = theta, theta * theta, theta ** 3, theta ** 4
                 for j in range(n):
-                    acc = 0.0
-                    for i in range(7):
-                        acc += K[i, j] * (_P[i, 0] * th1 + _P[i, 1] * th2 + _P[i, 2] * th3
-                                          + _P[i, 3] * th4)
-                    y_out[i_out, j] = y[j] + h * acc
+                    y_out[i_out, j] = y[j] + theta * (Q[0, j] + theta * (
+                        Q[1, j] + theta * (Q[2, j] + theta * Q[3, j])))
                 i_out += 1
                 next_out = i_out * dt_out
         else:
@@ -419,18 +431,14 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                 theta = (next_out - t) / h
                 if theta > 1.0:
                     theta = 1.0
-                th1, th2, th3, th4 = theta, theta * theta, theta ** 3, theta ** 4
                 for j in range(n):
-                    acc = 0.0
-                    for i in range(7):
-                        acc += K[i, j] * (_P[i, 0] * th1 + _P[i, 1] * th2 + _P[i, 2] * th3
-                                          + _P[i, 3] * th4)
-                    y_g[j] = y[j] + h * acc
+                    y_g[j] = y[j] + theta * (Q[0, j] + theta * (
+                        Q[1, j] + theta * (Q[2, j] + theta * Q[3, j])))
                 g_out[i_out] = grf(y_g, p)
                 if acc_col >= 0:
                     rhs(0.0, y_g, p, d_g)
                     a_out[i_out] = d_g[acc_col]
-                for j in range(n):
+                for j in range(n // 2):
                     y_max[j] = max(y_max[j], y_g[j])
                 i_out += 1
                 next_out = i_out * dt_out
@@ -446,7 +454,7 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                     status = _MORE_ROWS
                     break
                 t_out[i_out] = t_stop
-                _dense(y, K, h, hi, y_out[i_out])   # the state the bisection found
+                _dense(y, Q, hi, y_out[i_out])   # the state the bisection found
                 i_out += 1
             status = 1
             break
@@ -623,17 +631,9 @@ def argmax(x, m):
     return best
 
 
-@_jit(_i64(_vec, _vec, _i64, types.boolean, _f64, _f64), error_model="numpy")
-def impact_index(t, f, m, simulated, min_prominence, max_time):
-    """Index of the impact peak of ``(t[:m], f[:m])``, -1 for none.
-
-    The definition of :func:`runimpact.metrics.impact_peak` (which calls
-    this kernel): the first local maximum whose prominence is at least
-    ``max(min_prominence * max(f), tiny)``, within ``max_time`` [s] of
-    ``t[0]`` (``inf``: no limit), before and below the global maximum; or,
-    with ``simulated``, followed by another such maximum.
-    """
-    i_top = argmax(f, m)
+@_jit(_i64(_vec, _vec, _i64, _i64, types.boolean, _f64, _f64), error_model="numpy")
+def _impact_index(t, f, m, i_top, simulated, min_prominence, max_time):
+    """:func:`impact_index` given ``i_top = argmax(f, m)``."""
     fmax = f[i_top]
     thr = max(min_prominence * fmax, _TINY)
     first = -1
@@ -659,19 +659,29 @@ def impact_index(t, f, m, simulated, min_prominence, max_time):
     return -1
 
 
-@_jit(_i64(_vec, _i64, _i64, _f64), error_model="numpy")
-def active_index(f, m, impact, min_prominence):
-    """Index of the active peak of ``f[:m]`` (:func:`runimpact.metrics.active_peak`).
+@_jit(_i64(_vec, _vec, _i64, types.boolean, _f64, _f64), error_model="numpy")
+def impact_index(t, f, m, simulated, min_prominence, max_time):
+    """Index of the impact peak of ``(t[:m], f[:m])``, -1 for none.
 
-    Without an impact peak (``impact < 0``) the global maximum; else the
-    highest maximum after it whose prominence passes the impact peak's
-    threshold, or, if there is none, the largest sample after it.
+    The definition of :func:`runimpact.metrics.impact_peak` (which calls
+    this kernel): the first local maximum whose prominence is at least
+    ``max(min_prominence * max(f), tiny)``, within ``max_time`` [s] of
+    ``t[0]`` (``inf``: no limit), before and below the global maximum; or,
+    with ``simulated``, followed by another such maximum.
     """
+    return _impact_index(t, f, m, argmax(f, m), simulated, min_prominence, max_time)
+
+
+@_jit(_i64(_vec, _i64, _i64, _i64, _f64, _i64), error_model="numpy")
+def _active_index(f, m, i_top, impact, min_prominence, start):
+    """:func:`active_index` given ``i_top = argmax(f, m)``, scanning the maxima
+    from ``start`` (1, or ``impact + 1`` when ``impact`` is a maximum that
+    :func:`next_maximum` returned: the maxima after it are the same)."""
     if impact < 0:
-        return argmax(f, m)
-    thr = max(min_prominence * f[argmax(f, m)], _TINY)
+        return i_top
+    thr = max(min_prominence * f[i_top], _TINY)
     best = -1
-    pos = 1
+    pos = start
     while True:
         pk, pos = next_maximum(f, m, pos)
         if pk < 0:
@@ -687,6 +697,17 @@ def active_index(f, m, impact, min_prominence):
                 best = i
         return best
     return impact
+
+
+@_jit(_i64(_vec, _i64, _i64, _f64), error_model="numpy")
+def active_index(f, m, impact, min_prominence):
+    """Index of the active peak of ``f[:m]`` (:func:`runimpact.metrics.active_peak`).
+
+    Without an impact peak (``impact < 0``) the global maximum; else the
+    highest maximum after it whose prominence passes the impact peak's
+    threshold, or, if there is none, the largest sample after it.
+    """
+    return _active_index(f, m, argmax(f, m), impact, min_prominence, 1)
 
 
 @_jit(_f64(_vec, _vec, _i64, _i64), error_model="numpy")
@@ -796,6 +817,34 @@ def longest_above(t, f, m, level, interpolate):
     return best
 
 
+@_jit(types.UniTuple(_f64, 2)(_vec, _vec, _i64, _f64), error_model="numpy")
+def _longest_above_both(t, f, m, level):
+    """``(longest_above(t, f, m, level, False), longest_above(t, f, m, level, True))``
+    in one pass (each chooses its own longest stretch, as the two calls do)."""
+    best_p = 0.0
+    best_i = 0.0
+    found = False
+    i = 0
+    while i < m:
+        if f[i] > level:
+            a = i
+            while i < m and f[i] > level:
+                i += 1
+            b = i
+            t_on = t[0] if a == 0 else _level_crossing(t, f, a - 1, a, m, level)
+            t_off = t[m - 1] if b == m else _level_crossing(t, f, b, b - 1, m, level)
+            d_i = t_off - t_on
+            d_p = t[b - 1] - t[a]
+            if not found or d_p > best_p:
+                best_p = d_p
+            if not found or d_i > best_i:
+                best_i = d_i
+            found = True
+        else:
+            i += 1
+    return best_p, best_i
+
+
 #: Names of the per-run measures of :func:`sweep_measures_serial` (columns of its output).
 MEASURES = ("impact_peak", "impact_time", "active_peak", "active_time", "loading_rate_20_80",
             "loading_rate_max", "loading_rate_mean", "stance_time", "max_grf",
@@ -830,9 +879,17 @@ def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, thres
         out[k] = np.nan
     if m < 2:
         return
+    # One pass: finite, first largest (argmax of a finite curve) and smallest.
+    i_top = 0
+    fmin = f[0]
     for i in range(m):
-        if not np.isfinite(f[i]):
+        v = f[i]
+        if not np.isfinite(v):
             return
+        if v > f[i_top]:
+            i_top = i
+        if v < fmin:
+            fmin = v
     if has_a:
         ok = True
         for i in range(m):
@@ -845,20 +902,21 @@ def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, thres
                     i_d = i
             out[_DEC] = -a[i_d]
             out[_DECT] = t[i_d]
-    i_top = argmax(f, m)
     fmax = f[i_top]
     out[_FMAX] = fmax
-    fmin = f[0]
-    for i in range(1, m):
-        if f[i] < fmin:
-            fmin = f[i]
     if not fmax > 0.0 or fmin < -fmax:
         return
-    if longest_above(t, f, m, min(STANCE_LEVEL, 0.05 * fmax), False) > MAX_STANCE_TIME:
+    check = min(STANCE_LEVEL, 0.05 * fmax)
+    if check == threshold:
+        plain, stance = _longest_above_both(t, f, m, threshold)
+    else:
+        plain = longest_above(t, f, m, check, False)
+        stance = longest_above(t, f, m, threshold, True)
+    if plain > MAX_STANCE_TIME:
         return
-    out[_ST] = longest_above(t, f, m, threshold, True)
-    ip = impact_index(t, f, m, simulated, min_prominence, max_time)
-    ap = active_index(f, m, ip, min_prominence)
+    out[_ST] = stance
+    ip = _impact_index(t, f, m, i_top, simulated, min_prominence, max_time)
+    ap = _active_index(f, m, i_top, ip, min_prominence, ip + 1 if ip > 0 else 1)
     out[_AP] = f[ap]
     out[_AT] = t[ap] - t[0]
     if ip > 0:
@@ -903,6 +961,7 @@ def measure_run(rhs, grf, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps
                 a[i] = d[acc_col]
             for j in range(n):
                 s_out[i, j] = yy[i, j]
+            for j in range(n // 2):
                 y_max[j] = max(y_max[j], yy[i, j])
     else:
         _, _, st, nf, _, peak, m = _dopri5_core(
@@ -955,9 +1014,9 @@ def sweep_measures_serial(rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max,
 
     The GRF rows go to ``G_out`` when ``keep_grf`` (else to a scratch row),
     the states to ``S_out`` when ``keep_states``, the measures
-    (:data:`MEASURES`) to ``M_out``, the largest state components on the
-    grid to ``Y_max``, and to ``info`` (3 per run) the rows, status and
-    evaluations.  Runs are independent: :func:`runimpact.sweep` gives
+    (:data:`MEASURES`) to ``M_out``, the largest coordinates on the grid
+    to ``Y_max`` (its velocity columns are ``-inf``), and to ``info`` (3
+    per run) the rows, status and evaluations.  Runs are independent: :func:`runimpact.sweep` gives
     chunks of them to threads (or to an executor's workers), each thread
     calling this kernel on its own rows.
     """
