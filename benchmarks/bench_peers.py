@@ -35,7 +35,10 @@ diffrax
     the grid, ``jax.jit`` of ``jax.vmap`` over chunks of 1,000 sets, 64-bit
     floats, CPU; the GRF is computed inside the compiled function.  Its
     impact peaks are then read with :func:`runimpact.metrics.impact_peak`
-    (not timed: this favours diffrax).  Compilation is timed apart.
+    (not timed: this favours diffrax).  Compilation is timed apart.  XLA
+    runs a chunk on threads of its own; the chunks are also timed as many
+    at a time as there are cores (on threads, since JAX releases the GIL),
+    and the wall ratio is taken against the faster of the two.
 
 baseline (optional, ``--baseline-src``)
     The library's sweep from another source tree (for instance the commit
@@ -204,13 +207,20 @@ def diffrax_solver(values, grid):
 
     batched = jax.jit(jax.vmap(one))
 
-    def run(k1, c1, k2, c2):
-        outs = []
-        for s in range(0, len(k1), CHUNK):
-            sl = slice(s, s + CHUNK)
-            args = tuple(jnp.asarray(np.resize(v[sl], CHUNK)) for v in (k1, c1, k2, c2))
-            outs.append(np.asarray(batched(args).block_until_ready())[: len(k1[sl])])
-        return np.vstack(outs)
+    def chunk(k1, c1, k2, c2, s):
+        sl = slice(s, s + CHUNK)
+        args = tuple(jnp.asarray(np.resize(v[sl], CHUNK)) for v in (k1, c1, k2, c2))
+        return np.asarray(batched(args).block_until_ready())[: len(k1[sl])]
+
+    def run(k1, c1, k2, c2, workers=1):
+        """GRF of every set; ``workers`` > 1: that many chunks at a time, on threads
+        (JAX releases the GIL while a compiled call runs)."""
+        starts = range(0, len(k1), CHUNK)
+        if workers == 1:
+            return np.vstack([chunk(k1, c1, k2, c2, s) for s in starts])
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(workers) as pool:
+            return np.vstack(list(pool.map(lambda s: chunk(k1, c1, k2, c2, s), starts)))
 
     return run, jax.__version__, diffrax.__version__
 
@@ -311,6 +321,10 @@ def main(argv=None):
         run(*[v[:CHUNK] for v in k])
         dfx_compile = time.perf_counter() - t0
         dfx_wall, dfx_cpu, G = timed(lambda: run(*k), 1)
+        cores = os.cpu_count() or 1
+        dfx2_wall, dfx2_cpu, G2 = timed(lambda: run(*k, workers=cores), 1)
+        assert np.array_equal(G, G2)
+        best_wall = min(dfx_wall, dfx2_wall)
         dfx_peak = np.array([np.nan if (p := metrics.impact_peak(grid, G[i], rule="simulated"))
                              is None else p.value for i in range(n)])
         dfx_diff = float(np.nanmax(np.abs(dfx_peak / lib_peak - 1)))
@@ -321,12 +335,23 @@ def main(argv=None):
                         f"chunks of {CHUNK}, float64, CPU"),
             ("diffrax: compilation + first chunk", f"{dfx_compile:.1f} s"),
             (f"diffrax: {n} runs after compilation", f"{dfx_wall:.2f} s wall "
-             f"({dfx_wall / n * 1e6:.0f} us per run), {dfx_cpu:.2f} s CPU"),
-            ("ratio diffrax / library (wall)", f"{dfx_wall / lib_wall:.1f}x"),
+             f"({dfx_wall / n * 1e6:.0f} us per run), {dfx_cpu:.2f} s CPU "
+             f"(XLA's own threads: {dfx_cpu / dfx_wall:.1f} cores busy)"),
+            (f"diffrax: the same, {cores} chunks at a time on {cores} threads",
+             f"{dfx2_wall:.2f} s wall, {dfx2_cpu:.2f} s CPU (the same GRF curves)"),
+            ("ratio diffrax / library (wall, diffrax's faster way)",
+             f"{best_wall / lib_wall:.1f}x"),
             ("ratio diffrax / library (CPU)", f"{dfx_cpu / lib_cpu:.1f}x"),
+            ("goal: >= 5x diffrax (wall and CPU)",
+             "met" if min(best_wall / lib_wall, dfx_cpu / lib_cpu) >= 5 else "not met"),
             ("largest impact-peak difference, diffrax vs library",
              f"{dfx_diff:.1e} (relative); same runs with an impact peak: {same_found}"),
         ]
+    rows += [
+        ("goal: 10^4 runs in <= 1 s wall on 2 cores",
+         f"{'met' if lib_wall * 1e4 / n <= 1.0 else 'not met'} "
+         f"({lib_wall * 1e4 / n:.2f} s for 10^4, from this run)"),
+    ]
     rows += [("load average after", load()),
              ("verdict", "PASS" if ok else "FAIL: impact peaks (or the baseline's measures) differ")]
     w = max(len(k) for k, _ in rows)
