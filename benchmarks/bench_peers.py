@@ -43,8 +43,9 @@ diffrax
 baseline (optional, ``--baseline-src``)
     The library's sweep from another source tree (for instance the commit
     before a change), timed the same way in a child process started by this
-    run, between the library's and the peers' timings; its measures must be
-    the same numbers as the library's (they are compared bit for bit).
+    run, between the library's and the peers' timings; its measures must
+    agree with the library's to 1e-9 (relative), and whether they are the
+    same bits is reported.
 
 The machine is shared, so each implementation's wall time is the minimum of
 ``--repeat`` runs and its process CPU time is reported beside it (CPU
@@ -72,6 +73,20 @@ SEED = 20261220
 V0 = 0.6
 CHUNK = 1000            # diffrax: sets per vmapped call (bounds the memory of the states)
 PEAK_TOL = 1e-4         # largest relative impact-peak difference accepted between implementations
+SAME_TOL = 1e-9         # ... between two versions of the library (the same method, other roundings)
+
+
+def relative_difference(a, b):
+    """Largest |a / b - 1| of two measure arrays (0 where both are NaN, 1 where one is)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    nan_a, nan_b = np.isnan(a), np.isnan(b)
+    if np.any(nan_a != nan_b):
+        return 1.0
+    x, y = a[~nan_a], b[~nan_a]
+    if x.size == 0:
+        return 0.0
+    d = np.abs(x - y) / np.maximum(np.abs(y), np.finfo(float).tiny)
+    return float(np.max(np.where(x == y, 0.0, d)))
 
 
 def load():
@@ -260,9 +275,11 @@ def main(argv=None):
     base_ok = True
     if args.baseline_src:
         base, base_measures = baseline_times(args.baseline_src, n, args.repeat)
+        shared = [k for k in lib_measures if k in base_measures]
         same = all(np.array_equal(lib_measures[k], base_measures[k], equal_nan=True)
-                   for k in lib_measures if k in base_measures)
-        base_ok = same and set(base_measures) <= set(lib_measures)
+                   for k in shared)
+        base_diff = max(relative_difference(lib_measures[k], base_measures[k]) for k in shared)
+        base_ok = base_diff <= SAME_TOL and set(base_measures) <= set(lib_measures)
         base_rows = [
             ("baseline: the library in", args.baseline_label or str(args.baseline_src)),
             ("baseline: first call", f"{base['first']:.2f} s"),
@@ -276,6 +293,9 @@ def main(argv=None):
             ("ratio baseline / library (CPU per run, one thread)",
              f"{(base['one_cpu'] / base['n1']) / (one_cpu / n1):.2f}x"),
             ("baseline measures equal the library's, bit for bit", str(same)),
+            ("largest measure difference, baseline vs library",
+             f"{base_diff:.1e} (relative; accepted up to {SAME_TOL:g}; a NaN against a "
+             f"number counts as 1)"),
         ]
 
     # -- solve_ivp -----------------------------------------------------------
@@ -325,6 +345,7 @@ def main(argv=None):
         dfx2_wall, dfx2_cpu, G2 = timed(lambda: run(*k, workers=cores), 1)
         assert np.array_equal(G, G2)
         best_wall = min(dfx_wall, dfx2_wall)
+        best_cpu = min(dfx_cpu, dfx2_cpu)
         dfx_peak = np.array([np.nan if (p := metrics.impact_peak(grid, G[i], rule="simulated"))
                              is None else p.value for i in range(n)])
         dfx_diff = float(np.nanmax(np.abs(dfx_peak / lib_peak - 1)))
@@ -341,9 +362,9 @@ def main(argv=None):
              f"{dfx2_wall:.2f} s wall, {dfx2_cpu:.2f} s CPU (the same GRF curves)"),
             ("ratio diffrax / library (wall, diffrax's faster way)",
              f"{best_wall / lib_wall:.1f}x"),
-            ("ratio diffrax / library (CPU)", f"{dfx_cpu / lib_cpu:.1f}x"),
+            ("ratio diffrax / library (CPU, diffrax's cheaper way)", f"{best_cpu / lib_cpu:.1f}x"),
             ("goal: >= 5x diffrax (wall and CPU)",
-             "met" if min(best_wall / lib_wall, dfx_cpu / lib_cpu) >= 5 else "not met"),
+             "met" if min(best_wall / lib_wall, best_cpu / lib_cpu) >= 5 else "not met"),
             ("largest impact-peak difference, diffrax vs library",
              f"{dfx_diff:.1e} (relative); same runs with an impact peak: {same_found}"),
         ]
