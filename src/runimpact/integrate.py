@@ -127,6 +127,9 @@ _P = np.array([
     [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
 ])
 
+# The dense output's polynomial skips the second stage (see _dense).
+assert not _P[1].any()
+
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _EPS = 2.220446049250313e-16
 
@@ -212,7 +215,8 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     the state derivative ``acc_col`` (``rhs(0, y, p)``, as :func:`evaluate`
     computes it) to ``a_out[i]``, and ``y_max`` receives the largest value
     of every coordinate (the first half of the state) over the grid rows
-    (it must start at ``-inf``; its velocity entries are left as they are).  Both modes take the same steps and evaluate the same dense
+    (it must start at ``-inf``; its velocity entries are left as they
+    are).  Both modes take the same steps and evaluate the same dense
     output, so their grid states are the same numbers.  The last returned
     value is the number of rows written (states or grid rows).
 
