@@ -28,10 +28,43 @@ def test_two_three_body_verdicts():
     v = {(r.model, r.statement): r for r in rows}
     c2 = v["Özgüven & Berme", "review eq 10: c2 with ζ = 0.5"]
     assert c2.verdict == "reproduced" and c2.published == "0.84 kN s/m"
-    assert v["Kim et al.", "Table 2: k1 = 0.05 kN/m"].verdict == "implausible"
+    assert v["Kim et al.", "review Table 2"].verdict == "inferred erratum"
     assert v["Derrick et al.", "original: measured stance time (ms)"].verdict == "inside"
     assert v["Derrick et al.", "original: measured impact peak (BW)"].verdict == "outside"
-    assert v["Mizrahi & Susak", "review 2.2.2: subject A: lower:upper = 1:6"].verdict == "inconsistent"
+    miz = [r for r in rows if r.model == "Mizrahi & Susak" and r.statement == "review Table 2"]
+    assert [r.published.split(":")[0] for r in miz] == ["subject A", "subject B"]
+    assert {r.verdict for r in miz} == {"inferred erratum"}
+    assert v["Özgüven & Berme", "review 2.2.2: m1/m2 = 0.19"].verdict == "consistent"
+    assert v["Özgüven & Berme", "review text (section 2.2)"].verdict == "erratum"
+
+
+def test_shared_statements_are_one_row_in_both_chapters():
+    """Mizrahi & Susak's 1:6, Özgüven & Berme's lower and upper body, Kim et al.'s k1: the
+    two- and three-body chapter and the equations-of-motion chapter show the same statement,
+    printed value, derived value, verdict and evidence (one errata record), only the model's
+    name as each chapter writes it."""
+    import dataclasses
+
+    from runimpact.book import errata as er
+    from runimpact.studies import eom
+
+    def key(row):
+        return dataclasses.replace(row, model="")
+
+    eom_rows = [key(r) for r in eom.comparison()]
+    tt_rows = [key(r) for r in tt.comparison()]
+    assert len(er.SHARED) == 4
+    for k in er.SHARED:
+        row = key(er.comparison_row(er.record(k)))
+        assert eom_rows.count(row) == 1 and tt_rows.count(row) == 1, k
+    # no other row of either chapter speaks of these statements with another verdict
+    shared = {(r.statement, r.published) for r in (key(er.comparison_row(er.record(k))) for k in er.SHARED)}
+    for rows in (eom_rows, tt_rows):
+        assert len([r for r in rows if (r.statement, r.published) in shared]) == len(er.SHARED)
+    assert not [r for r in tt.comparison() if "1:6" in r.statement or "k1 = " in r.statement]
+    # the verdicts are the errata's vocabulary
+    assert {er.verdict(er.record(k)) for k in er.SHARED} <= {"erratum", "inferred erratum",
+                                                             "probable erratum"}
 
 
 # ---------------------------------------------------------------------------
@@ -55,6 +88,7 @@ def test_eom_rows_are_the_errata_records():
     # an original paper keeps its own place; the review's places say "review"
     assert ("Four-body Liu & Nigg model", "Nigg & Liu 1999, prose") in by_place
     assert [row.verdict for row in rows[1:]] == [eom.verdict(r) for r in records]
+    assert rows[1:] == [er.comparison_row(r) for r in records]
 
 
 def test_eom_count_row_follows_the_printed_matrices():

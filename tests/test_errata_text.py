@@ -1,5 +1,6 @@
 """The errata of the review's prose and tables that the derivation settles (runimpact.book.errata)."""
 
+import pytest
 import sympy as sm
 
 import runimpact as ri
@@ -48,3 +49,20 @@ def test_no_internal_words_in_the_evidence():
         text = e.note.lower()
         for word in ("seed", "models.md", "project's notes"):
             assert word not in text, (e.model, e.cell, word)
+
+
+def test_shared_records_by_key():
+    for key in er.SHARED:
+        assert er.record(key).key == key
+    with pytest.raises(KeyError, match="kim.k1"):
+        er.record("no-such-statement")
+    kim = er.record("kim.k1")
+    p = ri.model("kim").params
+    # the evidence quotes the catalogue's values, not typed copies
+    assert f"{p['k1']:g} N/m" in kim.note
+    assert f"k2 = {p['k2'] / 1e3:g} and k3 = {p['k3'] / 1e3:g} kN/m" in kim.note
+    assert er.verdict(kim) == "inferred erratum"
+    row = er.comparison_row(kim)
+    assert (row.model, row.statement, row.verdict) == ("Three-body model of Kim et al.", "review Table 2",
+                                                       "inferred erratum")
+    assert er.comparison_row(kim, "Kim et al.").model == "Kim et al."

@@ -61,6 +61,12 @@ __all__ = [
     "printed",
     "compare",
     "errata",
+    "SHARED",
+    "record",
+    "verdict",
+    "reader_name",
+    "statement",
+    "comparison_row",
 ]
 
 KINDS = ("OCR-garbled", "erratum", "convention")
@@ -234,6 +240,9 @@ class Erratum:
         One of :data:`KINDS`.
     note : str
         The evidence.
+    key : str
+        A stable name of a statement that another chapter also shows
+        (:data:`SHARED`, :func:`record`); empty for the others.
     """
 
     model: str
@@ -244,6 +253,7 @@ class Erratum:
     derived: object
     kind: str
     note: str
+    key: str = ""
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -661,12 +671,14 @@ def _text_errata() -> list[Erratum]:
         total = ms["m1"] + ms["m2"]
         out.append(Erratum(
             "mizrahi-susak", "Table 2", None, None,
-            f"subject {subject}: m1 ≈ {ms['m1']:g} kg (on the ground spring k1), m2 ≈ {ms['m2']:g} kg",
+            f"subject {subject}: m1 ≈ {ms['m1']:g} kg (on the ground spring k1), m2 ≈ {ms['m2']:g} kg "
+            f"(m1/m2 = {ms['m1'] / ms['m2']:.1f})",
             f"1:6 lower:upper of {total:g} kg: m1 = {total / 7:.1f} kg, m2 = {6 * total / 7:.1f} kg",
             "erratum",
             "Inferred: section 2.2.2 states a 1:6 ratio between the lower and upper masses m1 and "
             "m2, but Table 2 gives the larger mass to m1, the mass on the ground element: the "
-            "masses are probably swapped. The library keeps the printed values and notes it."))
+            "masses are probably swapped. The library keeps the printed values and notes it.",
+            key=f"mizrahi-susak.mass-ratio.{subject}"))
     ob = model("ozguven-berme").params
     out.append(Erratum(
         "ozguven-berme", "text (section 2.2)", None, None,
@@ -674,7 +686,8 @@ def _text_errata() -> list[Erratum]:
         f"m1 = {ob['m1']:g} kg lower body (on k1), m2 = {ob['m2']:g} kg upper body", "erratum",
         "Section 2.2.2 says 'the lower- and upper-body masses m1 and m2', Table 2 gives "
         f"m1 = {ob['m1']:g} kg on the ground spring, and the stated mass ratio 0.19 is "
-        f"m1/m2 = {ob['m1'] / ob['m2']:.2f}: m1 is the lower body."))
+        f"m1/m2 = {ob['m1'] / ob['m2']:.2f}: m1 is the lower body.",
+        key="ozguven-berme.body-labels"))
     out.append(Erratum(
         "derrick", "GRF equation (original paper)", None, None,
         "the original's printed GRF equation (sign error)",
@@ -698,9 +711,10 @@ def _text_errata() -> list[Erratum]:
         "kim", "Table 2", None, None, f"k1 = {kv['k1'] / 1e3:g} kN/m",
         f"static compression of k1 under {mass:g} kg: {sag:.1f} m; natural frequency "
         f"{f_n:.2f} Hz", "erratum",
-        "Inferred typo: a shoe-ground stiffness of 50 N/m cannot carry the body (it would "
-        f"compress by {sag:.1f} m), while k2 = 94.1 and k3 = 40.1 kN/m; the value is kept as "
-        "printed and its consequence shown in the book."))
+        f"Inferred typo: a shoe-ground stiffness of {kv['k1']:g} N/m cannot carry the body (it "
+        f"would compress by {sag:.1f} m), while k2 = {kv['k2'] / 1e3:g} and k3 = "
+        f"{kv['k3'] / 1e3:g} kN/m; the value is kept as printed and its consequence shown in the "
+        "book.", key="kim.k1"))
 
     # --- four-body --------------------------------------------------------
     ln = model("liu-nigg")
@@ -799,3 +813,108 @@ def errata(*, printed: Mapping[str, PrintedModel] | None = None, models: Iterabl
             out.extend(compare(p))
     out.extend(e for e in _text_errata() if wanted is None or e.model in wanted)
     return [e for e in out if e.kind in kinds]
+
+
+# --------------------------------------------------------------------------
+# The records as rows of a chapter's published-vs-reproduced table
+# --------------------------------------------------------------------------
+
+#: The statements that the chapter "Two- and three-body models" shows as well as the
+#: chapter "Equations of motion with SymPy": keys of :func:`record`.  Both chapters
+#: build their rows for them with :func:`comparison_row` from the same record, so the
+#: verdict and the evidence are written once.
+SHARED = ("mizrahi-susak.mass-ratio.A", "mizrahi-susak.mass-ratio.B",
+          "ozguven-berme.body-labels", "kim.k1")
+
+#: Words in an erratum's place that name a source other than the review.
+_OTHER_SOURCES = ("original", "Nigg & Liu", "Liu & Nigg")
+
+
+def record(key: str) -> Erratum:
+    """The record of :func:`errata` whose :attr:`Erratum.key` is ``key``.
+
+    Parameters
+    ----------
+    key : str
+        One of :data:`SHARED` (or any other record's key).
+
+    Raises
+    ------
+    KeyError
+        For a key no record has (the message lists the keys).
+    """
+    found = [e for e in _text_errata() if e.key == key]
+    if len(found) != 1:
+        keys = sorted(e.key for e in _text_errata() if e.key)
+        raise KeyError(f"no single erratum record has the key {key!r}; the keys are {keys}")
+    return found[0]
+
+
+def verdict(rec: Erratum) -> str:
+    """The record's kind, qualified as its evidence states it.
+
+    An ``'erratum'`` whose evidence begins "Probable" reads ``"probable
+    erratum"`` (it rests on the OCR, to be confirmed on the printed page),
+    one whose evidence begins "Inferred" reads ``"inferred erratum"`` (it
+    follows from the review's other statements, not from a derivation); a
+    ``'convention'`` and an ``'OCR-garbled'`` cell stay as they are.
+    """
+    kind = rec.kind
+    note = rec.note.lstrip()
+    if kind == "erratum" and note.startswith("Probable"):
+        return "probable erratum"
+    if kind == "erratum" and note.startswith("Inferred"):
+        return "inferred erratum"
+    return kind
+
+
+def reader_name(name: str) -> str:
+    """A catalogue model's name for readers, without its variant.
+
+    ``"liu-nigg"`` -> ``"Four-body Liu & Nigg model"`` (the catalogue
+    title up to its first comma: the printed equations are the same for
+    every shoe, subject or soil).
+    """
+    from ..catalogue import model
+
+    return model(name).title.split(",")[0].strip()
+
+
+def statement(rec: Erratum) -> str:
+    """Where the review (or the paper it cites) states what a record compares.
+
+    A cell of Table 1 reads ``"review Table 1: C[3, 3]"``; a statement of the
+    prose or of another table ``"review eq (2)"``, ``"review Table 2"``;
+    a statement of an original paper keeps its own place (``"Nigg & Liu
+    1999, prose"``).
+    """
+    if rec.matrix in MATRICES:
+        return f"review Table 1: {rec.cell}"
+    place = rec.cell
+    if any(word in place for word in _OTHER_SOURCES):
+        return place
+    return f"review {place}"
+
+
+def comparison_row(rec: Erratum, model: str | None = None):
+    """One record as a row of a chapter's table (:class:`runimpact.book.report.ComparisonRow`).
+
+    Parameters
+    ----------
+    rec : Erratum
+    model : str, optional
+        The model's name as the chapter writes it (default
+        :func:`reader_name`).
+
+    Returns
+    -------
+    ComparisonRow
+        Statement :func:`statement`, published the printed entry, reproduced
+        the derived one (``"—"`` when there is none), verdict :func:`verdict`,
+        note the evidence.
+    """
+    from .report import ComparisonRow
+
+    d = rec.as_dict()
+    return ComparisonRow(reader_name(rec.model) if model is None else model, statement(rec),
+                         d["printed"] or "—", d["derived"] or "—", verdict(rec), rec.note)

@@ -20,57 +20,54 @@ from __future__ import annotations
 
 from typing import Mapping
 
-__all__ = ["comparison", "reader_name", "statement", "verdict"]
+__all__ = ["comparison", "reader_name", "statement", "verdict", "prose_values"]
 
-#: Words in an erratum's place that name a source other than the review.
-_OTHER_SOURCES = ("original", "Nigg & Liu", "Liu & Nigg")
+from ..book.errata import reader_name, statement, verdict  # noqa: E402  (one definition, re-exported)
 
 
-def reader_name(name: str) -> str:
-    """A catalogue model's name for readers, without its variant.
+def prose_values() -> dict[str, str]:
+    """The catalogue's numbers that the chapter's prose quotes, as text to glue.
 
-    ``"liu-nigg"`` -> ``"Four-body Liu & Nigg model"`` (the catalogue
-    title up to its first comma: the printed equations are the same for
-    every shoe, subject or soil).
+    Glue name -> text, computed from :func:`runimpact.model` (the review's
+    Table 2 values as the catalogue declares them), so that the prose never
+    types one: Özgüven & Berme's lower mass ``m1`` [kg] and mass ratio
+    ``m1/m2`` [-]; Kim et al.'s printed ``k1`` [kN/m], its thousandfold
+    [kN/m], the static compression of ``k1`` under the whole body [m], the
+    body's bounce on ``k1`` [Hz] and ``k1`` (thousandfold) in series with
+    ``k3`` [kN/m]; the LN model's touchdown velocity [m/s] and the damping
+    power of the misprinted ``C`` at unit velocities of ``m3`` and ``m4``
+    (``c1 - c4``, [W]) with its two terms [N s/m].
+
+    Returns
+    -------
+    dict of str to str
     """
+    import math
+
     from ..catalogue import model
 
-    return model(name).title.split(",")[0].strip()
-
-
-def statement(record) -> str:
-    """Where the review (or the paper it cites) states what a record compares.
-
-    A cell of Table 1 reads ``"review Table 1: C[3, 3]"``; a statement of the
-    prose or of another table ``"review eq (2)"``, ``"review Table 2"``;
-    a statement of an original paper keeps its own place (``"Nigg & Liu
-    1999, prose"``).
-    """
-    from ..book import errata as er
-
-    if record.matrix in er.MATRICES:
-        return f"review Table 1: {record.cell}"
-    place = record.cell
-    if any(word in place for word in _OTHER_SOURCES):
-        return place
-    return f"review {place}"
-
-
-def verdict(record) -> str:
-    """The record's kind, qualified as its evidence states it.
-
-    ``"erratum"`` whose evidence begins "Probable erratum" reads
-    ``"probable erratum"`` (it rests on the OCR, to be confirmed on the
-    printed page), one whose evidence begins "Inferred" reads
-    ``"inferred erratum"``; a ``"convention"`` stays as it is.
-    """
-    kind = record.kind
-    note = record.note.lstrip()
-    if kind == "erratum" and note.startswith("Probable"):
-        return "probable erratum"
-    if kind == "erratum" and note.startswith("Inferred"):
-        return "inferred erratum"
-    return kind
+    ob = model("ozguven-berme").params
+    kv = model("kim").params
+    mass = kv["m1"] + kv["m2"] + kv["m3"]
+    k1_1000 = 1000 * kv["k1"]
+    ln = model("liu-nigg").params
+    v0 = {ln[n] for n in model("liu-nigg").touchdown_velocity}
+    if len(v0) != 1:
+        raise ValueError(f"the LN model's masses touch down at different velocities {sorted(v0)}; "
+                         "the chapter quotes one")
+    return {
+        "eom.ob_m1": f"{ob['m1']:g}",
+        "eom.ob_ratio": f"{ob['m1'] / ob['m2']:.2f}",
+        "eom.kim_k1": f"{kv['k1'] / 1e3:g}",
+        "eom.kim_k1_1000": f"{k1_1000 / 1e3:g}",
+        "eom.kim_sag": f"{mass * kv['g'] / kv['k1']:.0f}",
+        "eom.kim_f1": f"{math.sqrt(kv['k1'] / mass) / (2 * math.pi):.2f}",
+        "eom.kim_series": f"{1 / (1 / k1_1000 + 1 / kv['k3']) / 1e3:.0f}",
+        "eom.ln_v0": f"{v0.pop():g}",
+        "eom.ln_c1": f"{ln['c1']:g}",
+        "eom.ln_c4": f"{ln['c4']:g}",
+        "eom.ln_power": f"{ln['c1'] - ln['c4']:g}",
+    }
 
 
 def comparison(printed: Mapping | None = None) -> list:
@@ -113,8 +110,5 @@ def comparison(printed: Mapping | None = None) -> list:
         "agrees" if not differ else "partly",
         f"{cells - readable} cells cannot be read and are not guessed; the rows below are the "
         "cells that differ and the errata of the text")]
-    for r in listed:
-        d = r.as_dict()
-        rows.append(ComparisonRow(reader_name(r.model), statement(r), d["printed"] or "—",
-                                  d["derived"] or "—", verdict(r), r.note))
+    rows.extend(er.comparison_row(r) for r in listed)
     return rows

@@ -1199,10 +1199,13 @@ def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
     What the review (sections 2.2, 2.2.2, eq 10, Table 2) and Derrick et
     al.'s original quantify for these models, against the simulations of
     this module, each with its verdict: the stated mass ratios against
-    Table 2 (:func:`mass_ratio_check`), Özgüven & Berme's ``c2`` from eq 10
+    Table 2 (:func:`mass_ratio_check`; Mizrahi & Susak's 1:6, Özgüven &
+    Berme's lower and upper body and Kim et al.'s ``k1`` are the records of
+    :func:`runimpact.book.errata.errata` listed in
+    :data:`runimpact.book.errata.SHARED`, as the equations-of-motion chapter
+    shows them, same verdict and evidence), Özgüven & Berme's ``c2`` from eq 10
     (:func:`eq10_check`), Derrick et al.'s measured ranges
-    (:func:`derrick_comparison`), Kim et al.'s printed ``k1``
-    (:func:`static_compression`), Yue & Mester's wobbling-mass statement
+    (:func:`derrick_comparison`), Yue & Mester's wobbling-mass statement
     (:func:`upper_body_load`, a landing) and the review's "impact and active
     peak" statement for each model as published.
 
@@ -1210,13 +1213,23 @@ def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
     -------
     list of ComparisonRow
     """
+    from ..book import errata as er
     from ..book.report import ComparisonRow
 
-    rows = []
+    def shared(key):
+        # A statement the equations-of-motion chapter also shows: its row, from the one record.
+        rec = er.record(key)
+        return er.comparison_row(rec, _TITLES[rec.model])
+
+    rows = [shared(k) for k in er.SHARED if k.startswith("mizrahi-susak.")]
     for c in mass_ratio_check():
+        if c["model"] == "mizrahi-susak":        # the 1:6 ratio: the shared rows above
+            continue
         rows.append(ComparisonRow(_TITLES[c["model"]], "review 2.2.2: " + c["statement"],
                                   f"{c['stated']:.4g}", f"{c['printed']:.4g} (Table 2)",
                                   "consistent" if c["agrees"] else "inconsistent", c["note"]))
+        if c["model"] == "ozguven-berme" and c["statement"].startswith("m1/m2"):
+            rows.append(shared("ozguven-berme.body-labels"))
     chk = eq10_check()
     rows.append(ComparisonRow(_TITLES["ozguven-berme"], "review eq 10: c2 with ζ = 0.5",
                               f"{chk['printed'] / 1e3:.2f} kN s/m",
@@ -1232,10 +1245,7 @@ def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
                                   "inside" if r["inside"] else "outside",
                                   "model as published (touchdown 0.73 / 0.66 m/s)"))
     kim = catalogue_model("kim")
-    sag = static_compression(kim)
-    rows.append(ComparisonRow(_TITLES["kim"], f"Table 2: k1 = {kim.params['k1'] / 1e3:g} kN/m",
-                              "carries the body", f"static compression {sag:.1f} m", "implausible",
-                              "a typo (inferred); the chapter simulates two readings"))
+    rows.append(shared("kim.k1"))
     upper = {shoe: upper_body_load(shoe, dt=dt) for shoe in ("hard", "soft")}
     for shoe, d in upper.items():
         d3, d4 = d["yue-mester-3"], d["liu-nigg"]
