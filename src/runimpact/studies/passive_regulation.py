@@ -35,8 +35,8 @@ The reduction to the plane (stated choices)
   in :data:`SOLE_ROWS` rows across the foot, heel to toe; a planar model
   cannot tilt the foot sideways, so the squares of a row compress alike and
   act as one planar element at the row's centre with the sum of their area
-  factors (eqn (2), :func:`runimpact.contact.wright_area_factor`, w =
-  0.01 m).  Every square counts its own perimeter strip, so the 66 are
+  factors (eqn (2), :func:`runimpact.contact.wright_area_factor`, with
+  Wright's w and A_p read from the targets table, :data:`SETUP_IDS`).  Every square counts its own perimeter strip, so the 66 are
   about 2.5 times as stiff as one region of the sole's whole area
   (:func:`uniform_compression`; the ratio depends on the assumed layout,
   which the paper does not print).  The sole runs from heel to toe tip of
@@ -112,11 +112,12 @@ from .. import data as _dt
 from .. import kinematics as _km
 from .. import muscles as _mu
 from .. import musculoskeletal as _ms
-from ..book.scorecard import Outcome, reproduces
+from ..book.scorecard import Outcome, published, reproduces
 
 __all__ = [
     "CHAPTER", "CLAIM_IDS", "SPLIT_ID", "RUNNER", "N_TOUCHDOWNS", "WINDOW", "N_INTERVALS", "SOLE_ROWS",
-    "STRIP_WIDTH", "SHOES", "WRIGHT_FORCES", "LUMPED", "N_NODES", "ONSET_BOUNDS", "LEVEL_BOUNDS",
+    "STRIP_WIDTH", "PENDULUM_AREA", "SETUP_IDS", "TABLE1_MUSCLES", "table1_forces", "setup_values",
+    "SHOES", "WRIGHT_FORCES", "LUMPED", "N_NODES", "ONSET_BOUNDS", "LEVEL_BOUNDS",
     "FIT_FILE", "FIT_SETTINGS", "REDUCED_SETTINGS", "ALPHA", "LOADING_RATE_READINGS", "KNEE_RATE_READINGS",
     "FAILED_COST",
     "Sole", "sole_layout", "sole_contacts", "shoe_values", "uniform_compression",
@@ -140,22 +141,49 @@ SPLIT_ID = "wright98.split.peak"
 RUNNER = {"subject": "RBDS008", "speed": 3.5, "side": "R"}
 #: Number of subject-specific initial conditions (Wright: nine subjects).
 N_TOUCHDOWNS = 9
-#: Simulated and analysed window after touchdown [s] (Wright: 35 ms).
-WINDOW = 0.035
+#: Target ids of Wright's set-up values that the study takes as inputs, read from the targets
+#: table (never typed here): the analysed window (2.6), the strip width w of eqn (2) (2.3), the
+#: pendulum's area A_p of eqn (2) (Fig. 2 caption) and Table 1's maximum forces.
+SETUP_IDS = {"window": "wright98.window", "strip_width": "wright98.sole.strip_width",
+             "pendulum_area": "wright98.pendulum.area", "max_force": "wright98.table1.max_force"}
+#: The muscles of Wright's Table 1, in its order (the order of ``SETUP_IDS["max_force"]``).
+TABLE1_MUSCLES = ("gluteus maximus", "iliopsoas", "rectus femoris", "hamstrings", "vasti", "gastrocnemius",
+                  "soleus", "flexor digitorum", "tibialis posterior", "tibialis anterior",
+                  "extensor digitorum", "peroneals")
+
+
+def table1_forces() -> dict[str, float]:
+    """Wright's Table 1 maximum isometric forces [N] by muscle, read from the targets table."""
+    values = published(SETUP_IDS["max_force"])
+    if not isinstance(values, list) or len(values) != len(TABLE1_MUSCLES):
+        raise ValueError(f"target {SETUP_IDS['max_force']!r} must list {len(TABLE1_MUSCLES)} forces "
+                         f"({', '.join(TABLE1_MUSCLES)}), got {values!r}")
+    return dict(zip(TABLE1_MUSCLES, (float(v) for v in values)))
+
+
+#: Simulated and analysed window after touchdown [s] (Wright, 2.6; the table prints ms).
+WINDOW = float(published(SETUP_IDS["window"])) / 1e3
 #: Sampled intervals of the cost I over the window (Wright eqn (3): 25).
 N_INTERVALS = 25
 #: Squares of Wright's 66-element sole per transverse row, heel to toe (a stated layout; not printed).
 SOLE_ROWS = (4, 4, 4, 5, 5, 4, 4, 5, 5, 5, 6, 6, 5, 4)
-#: Width of the deformed strip around each region in eqn (2), w [m] (Wright: 0.01 m).
-STRIP_WIDTH = 0.01
+#: Width of the deformed strip around each region in eqn (2), w [m] (Wright, 2.3).
+STRIP_WIDTH = float(published(SETUP_IDS["strip_width"]))
+#: Contact area of the pendulum, A_p of eqn (2) [m^2] (Wright, Fig. 2 caption; the table prints cm^2).
+PENDULUM_AREA = float(published(SETUP_IDS["pendulum_area"])) / 1e4
 #: The two shoes of Table 2 (EVA 65 and 40 Asker C).
 SHOES = ("hard", "soft")
-#: Wright's Table 1 maximum forces [N] of the planar model's eight muscles.
-WRIGHT_FORCES = {"glutei": 1752.0, "iliopsoas": 800.0, "rectus_femoris": 780.0, "hamstrings": 1769.0,
-                 "vasti": 4400.0, "gastrocnemius": 1605.0, "soleus": 2830.0, "tibialis_anterior": 2000.0}
+_TABLE1 = table1_forces()
+#: Wright's Table 1 maximum forces [N] of the planar model's eight muscles (read by
+#: :func:`table1_forces`; the planar model's names -> Table 1's).
+WRIGHT_FORCES = {planar: _TABLE1[paper] for planar, paper in (
+    ("glutei", "gluteus maximus"), ("iliopsoas", "iliopsoas"), ("rectus_femoris", "rectus femoris"),
+    ("hamstrings", "hamstrings"), ("vasti", "vasti"), ("gastrocnemius", "gastrocnemius"),
+    ("soleus", "soleus"), ("tibialis_anterior", "tibialis anterior"))}
 #: Table 1 muscles without a planar counterpart whose force is added to the muscle whose
 #: stimulation Wright gave them (flexor digitorum -> soleus, extensor digitorum -> tibialis anterior) [N].
-LUMPED = {"soleus": ("flexor digitorum", 630.0), "tibialis_anterior": ("extensor digitorum", 2000.0)}
+LUMPED = {"soleus": ("flexor digitorum", _TABLE1["flexor digitorum"]),
+          "tibialis_anterior": ("extensor digitorum", _TABLE1["extensor digitorum"])}
 #: Excitation nodes over the window (step stimulations: onsets after touchdown on a 2.5 ms grid).
 N_NODES = 15
 #: Search ranges of the step stimulations: onset [s] and level [-].
@@ -249,7 +277,7 @@ def sole_layout(length: float, rows: Sequence[int] = SOLE_ROWS, strip: float = S
     if not rows or not all(isinstance(n, (int, np.integer)) and n >= 1 for n in rows):
         raise ValueError(f"parameter 'rows' must be a non-empty sequence of integers >= 1, got {rows!r}")
     side = float(length) / len(rows)
-    f_one = _ct.wright_area_factor(side ** 2, w=float(strip))
+    f_one = _ct.wright_area_factor(side ** 2, Ap=PENDULUM_AREA, w=float(strip))
     fractions = (np.arange(len(rows)) + 0.5) / len(rows)
     return Sole(tuple(int(n) for n in rows), float(length), side, float(strip), fractions,
                 np.array([n * f_one for n in rows], dtype=float))
@@ -321,7 +349,7 @@ def uniform_compression(sole: Sole, x, v, shoe: str = "hard") -> dict:
     law = _ct.WrightContact()
     p = _ct.WrightContact.shoe(shoe, f=1.0)
     rows = _ct.SoleElements(law, offsets=(0.0,) * len(sole.rows), weights=tuple(sole.factors))
-    f_whole = _ct.wright_area_factor(sole.area, w=sole.strip)
+    f_whole = _ct.wright_area_factor(sole.area, Ap=PENDULUM_AREA, w=sole.strip)
     return {"sole": rows.force(x, v, **p),
             "one_element": law.force(x, v, **{**p, "f": sole.total_factor}),
             "whole_area": law.force(x, v, **{**p, "f": f_whole}),
@@ -937,13 +965,13 @@ def comparison(length: float | None = None) -> list:
     L = _ms.foot_geometry(1.80).length if length is None else float(length)
     sole = sole_layout(L)
     u = uniform_compression(sole, 0.005, 0.0)
-    ap, w = _ct.WRIGHT_PENDULUM["area"], STRIP_WIDTH
-    f_sq = _ct.wright_area_factor(ap, w=w)
+    ap, w = PENDULUM_AREA, STRIP_WIDTH
+    f_sq = _ct.wright_area_factor(ap, Ap=ap, w=w)
     circle = (ap + 2 * w * math.sqrt(math.pi * ap)) / (ap + w * math.sqrt(math.pi * ap))
     return [
         ComparisonRow(
             "Wright et al. sole", "eqn (2): each of the 66 regions with its own perimeter strip w",
-            "f = (A + 4 w sqrt(A)) / (A_p + w sqrt(pi A_p)), w = 0.01 m",
+            f"f = (A + 4 w sqrt(A)) / (A_p + w sqrt(pi A_p)), w = {w:g} m",
             f"66 squares of {1e3 * sole.side:.1f} mm: summed f = {sole.total_factor:.2f}, one region of the "
             f"whole area f = {sole.total_factor / u['ratio']:.2f} (ratio {u['ratio']:.2f})",
             "not additive",
@@ -966,6 +994,32 @@ def comparison(length: float | None = None) -> list:
 
 
 # ========================================================================== scorecard
+@reproduces(SETUP_IDS["window"], SETUP_IDS["strip_width"], SETUP_IDS["max_force"], chapter=CHAPTER)
+def setup_values() -> Mapping[str, Outcome]:
+    """Wright's set-up values that the study takes as inputs: listed, not reproduced.
+
+    The window, the strip width w and Table 1's forces enter the model as
+    given (read from their rows), so nothing is computed that could differ
+    from them; each row is returned with status ``not-yet`` and a note that
+    says where the value is used.
+    """
+    where = {
+        "window": (1e3 * WINDOW, "ms", "the simulated and analysed window after touchdown (peak, mean rates)"),
+        "strip_width": (STRIP_WIDTH, "m", "the strip width of the area factor f of eqn (2) of every sole square"),
+        "max_force": (None, "N", "the maximum isometric forces of the planar model's eight muscles (the toe "
+                                 "muscles' added to the soleus and tibialis anterior; tibialis posterior and "
+                                 "peroneals left out)")}
+    out = {}
+    for key, (value, unit, use) in where.items():
+        shown = "" if value is None else f" ({value:g} {unit})"
+        out[SETUP_IDS[key]] = Outcome(
+            value if value is not None else list(_TABLE1.values()),
+            f"A set-up value of the paper, not a result: the planar model takes it as its input{shown}, read "
+            f"from this row, as {use}; nothing is computed that could be compared with it. The results of "
+            "the study are the three claims and the split of the nine peaks.", status="not-yet")
+    return out
+
+
 def _fmt_counts(test) -> str:
     return f"{test['hard_higher']} higher in the hard shoe, {test['soft_higher']} in the soft"
 

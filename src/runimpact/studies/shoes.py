@@ -99,7 +99,7 @@ from scipy.stats import qmc
 
 from .. import metrics
 from ..catalogue import LN_SHOES
-from ..contact import (WRIGHT_PENDULUM, AndersonPandyContact, ContactLaw, HuntCrossleyContact,
+from ..contact import (AndersonPandyContact, ContactLaw, HuntCrossleyContact,
                        KluteBergeContact, LinearContact, LiuNiggContact, WrightContact,
                        linearised_stiffness, secant_stiffness, wright_area_factor)
 from ..fit import FitResult, fit_grf
@@ -109,7 +109,8 @@ from ..book.scorecard import Outcome, reproduces
 from ..simulate import simulate, sweep
 
 __all__ = [
-    "PENDULUM_MASS", "PENDULUM_VELOCITY", "PENDULUM_AREA", "Shoe", "SHOES", "shoe",
+    "PENDULUM_IDS", "STRIP_WIDTH_ID", "pendulum_setup", "PENDULUM_MASS", "PENDULUM_VELOCITY",
+    "PENDULUM_AREA", "Shoe", "SHOES", "shoe",
     "pendulum_model", "PendulumTest", "pendulum_test", "pendulum_tests", "impact_slopes",
     "SLOPE_DEFINITIONS", "LAW_FITS", "LawFit", "fit_law", "multistart_fits", "profile_fits",
     "noisy_fits", "spread", "Sensitivity", "sensitivity", "stiffness_at_load",
@@ -119,12 +120,37 @@ __all__ = [
     "pendulum_setup_check",
 ]
 
-#: Pendulum of the impact test (Wright et al. 1998, Fig. 2, after Aerts &
-#: De Clercq 1993): mass [kg], velocity at first contact [m/s], contact
-#: area [m^2] (32.2 cm^2).
-PENDULUM_MASS = float(WRIGHT_PENDULUM["mass"])
-PENDULUM_VELOCITY = float(WRIGHT_PENDULUM["velocity"])
-PENDULUM_AREA = float(WRIGHT_PENDULUM["area"])
+#: Target ids of the impact test's set-up (Wright et al. 1998, Fig. 2
+#: caption, after Aerts & De Clercq 1993): the values are read from the
+#: targets table, never typed here.
+PENDULUM_IDS = {"mass": "wright98.pendulum.mass", "velocity": "wright98.pendulum.velocity",
+                "area": "wright98.pendulum.area"}
+
+
+def pendulum_setup() -> dict[str, float]:
+    """The pendulum impact test's set-up, read from the targets table.
+
+    Returns
+    -------
+    dict
+        ``mass`` m [kg], ``velocity`` at first contact v0 [m/s] and contact
+        ``area`` A_p [m^2] (the table prints it in cm^2).
+    """
+    mass = float(scorecard.published(PENDULUM_IDS["mass"]))
+    velocity = float(scorecard.published(PENDULUM_IDS["velocity"]))
+    area_cm2 = float(scorecard.published(PENDULUM_IDS["area"]))
+    return {"mass": mass, "velocity": velocity, "area": area_cm2 / 1e4}
+
+
+#: Target id of the width w [m] of eqn (2)'s perimeter strip (Wright et al. 1998, 2.3).
+STRIP_WIDTH_ID = "wright98.sole.strip_width"
+
+_SETUP = pendulum_setup()
+#: Pendulum of the impact test, from :func:`pendulum_setup`: mass [kg],
+#: velocity at first contact [m/s], contact area [m^2].
+PENDULUM_MASS = _SETUP["mass"]
+PENDULUM_VELOCITY = _SETUP["velocity"]
+PENDULUM_AREA = _SETUP["area"]
 
 #: Output interval of the pendulum simulations [s] (10 us: a contact lasts
 #: 25--50 ms).
@@ -1206,12 +1232,13 @@ def loading_rate_vs_interval(s, intervals: Sequence[float] = (1e-3, 3e-4, 1e-4, 
 # ---------------------------------------------------------------------------
 
 
-@reproduces("wright98.pendulum.setup", chapter="shoes")
+@reproduces("wright98.pendulum.setup", *PENDULUM_IDS.values(), chapter="shoes")
 def pendulum_setup_check() -> Mapping[str, Outcome]:
     """The pendulum impact test of Wright et al. (1998, Fig. 2) with the Table 2 shoes.
 
-    The paper gives the set-up (11.615 kg, 0.96 m/s, 32.2 cm^2) and Table 2
-    but no number read from the curves of Fig. 2, so the curves cannot be
+    The paper gives the set-up (its Fig. 2 caption: mass, velocity and
+    contact area, read by :func:`pendulum_setup`) and Table 2 but no number
+    read from the curves of Fig. 2, so the curves cannot be
     compared with the published ones: this is a qualitative check, and its
     status is ``not-yet``, never ``reproduced``.  The value holds what is
     computed: ``[F_max hard (N), x_max hard (mm), F_max soft (N), x_max soft (mm)]``.
@@ -1222,10 +1249,16 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
     with published numbers is possible until the curves of Fig. 2 are
     digitised.
 
+    The three set-up values (:data:`PENDULUM_IDS`) are the simulated test's
+    inputs, not results: their rows are listed with status ``not-yet`` and
+    a note that says so (nothing is computed that could differ from them).
+
     Returns
     -------
     dict
-        ``{"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}``.
+        ``{"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}``
+        and, for each id of :data:`PENDULUM_IDS`, ``Outcome(value used, note,
+        status="not-yet")``.
     """
     tests = {k: pendulum_test(f"wright-{k}") for k in ("hard", "soft")}
     ln = {k: pendulum_test(f"ln-{k}") for k in ("hard", "soft")}
@@ -1234,7 +1267,9 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
             raise RuntimeError(f"pendulum test {k}: energy balance off by {t.energy_balance:.3g} J")
         if not 0 < t.returned_fraction < 1:
             raise RuntimeError(f"pendulum test {k}: returned fraction {t.returned_fraction:.3g}")
-    f_area = wright_area_factor(PENDULUM_AREA)
+    setup = pendulum_setup()
+    f_area = wright_area_factor(setup["area"], Ap=setup["area"],
+                                w=float(scorecard.published(STRIP_WIDTH_ID)))
     parts = []
     for k, t in tests.items():
         parts.append(f"{k}: F_max {t.peak_force:.0f} N at {1e3 * t.deformation_at_peak:.1f} mm, x_max "
@@ -1249,7 +1284,7 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
     note = ("Value: F_max hard [N] / x_max hard [mm] / F_max soft [N] / x_max soft [mm]. "
             "Qualitative check only: the paper's text gives no number read from Fig. 2, so the simulated curves "
             "cannot be compared with the published ones. Set-up reproduced: one-body horizontal pendulum "
-            f"(no gravity), {PENDULUM_MASS} kg at {PENDULUM_VELOCITY} m/s, Table 2 laws with f = 1 (the "
+            f"(no gravity), {setup['mass']:g} kg at {setup['velocity']:g} m/s, Table 2 laws with f = 1 (the "
             "parameters describe the pendulum test; eqn (2) as printed would give "
             f"f = {f_area:.2f} for a square element of the pendulum's area), v_z read as the upward "
             "velocity (c < 0 damps). Simulated to separation: " + "; ".join(parts)
@@ -1259,7 +1294,17 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
             "(or of Aerts & De Clercq 1993) digitised.")
     value = [tests["hard"].peak_force, 1e3 * tests["hard"].max_deformation,
              tests["soft"].peak_force, 1e3 * tests["soft"].max_deformation]
-    return {"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}
+    used = {"mass": (setup["mass"], "kg"), "velocity": (setup["velocity"], "m/s"),
+            "area": (1e4 * setup["area"], "cm^2")}
+    out = {"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}
+    for key, tid in PENDULUM_IDS.items():
+        v, unit = used[key]
+        out[tid] = Outcome(v, f"A set-up value of the impact test, not a result: the simulated pendulum test "
+                              f"takes it as its input ({v:g} {unit}, read from this row), so nothing is computed "
+                              "that could be compared with it. What the test produces, the force-deformation "
+                              "curves of the two shoes, waits for the curves of Fig. 2 to be digitised.",
+                           status="not-yet")
+    return out
 
 
 @reproduces("mh09.shoe.slopes", chapter="shoes")
@@ -1278,7 +1323,7 @@ def heel_slopes_check() -> Mapping[str, Outcome]:
     listed = ", ".join(f"{k} {v / 1e3:.0f}" for k, v in slopes.items())
     note = ("Miller & Hamill give no heel-element parameters, test conditions or slope definition, so "
             "the published slopes cannot be computed from published inputs. On the Wright et al. pendulum "
-            f"test ({PENDULUM_MASS} kg at {PENDULUM_VELOCITY} m/s) and the 20-80 % chord "
+            f"test ({PENDULUM_MASS:g} kg at {PENDULUM_VELOCITY:g} m/s) and the 20-80 % chord "
             f"({SLOPE_DEFINITIONS['chord']}), the known shoes give [kN/m]: {listed}. The chapter "
             "identifies Anderson-Pandy heel elements that give "
             + "/".join(f"{v / 1e3:g}" for v in mh_slopes().values())
