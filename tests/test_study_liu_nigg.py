@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import json
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from runimpact import metrics
 from runimpact.book import scorecard
+from runimpact.catalogue import model
 from runimpact.constants import G
 from runimpact.models import PreloadedMSDModel
 from runimpact.studies import liu_nigg as ln
@@ -275,3 +279,111 @@ def test_scorecard_rows_of_the_chapter():
         assert lo < hi
     assert 1.0 < entries["nl99.sweep.fzi_range"].reproduced[0] < 1.3
     assert math.isfinite(entries["nl99.hard12.loading_rate"].reproduced)
+
+
+# ------------------------------------------------------------------ no published number typed twice
+
+CHAPTER = Path(__file__).resolve().parents[1] / "book" / "liu-nigg.ipynb"
+#: Roles whose argument is a name, not text: what they hold is never a typed number.
+_ROLES = re.compile(r"\{(?:glue:text|glue|cite:[pt]|numref|ref|eq)\}`[^`]*`|\(\S+\)=")
+_DASH = r"\s*(?:-|–|—|to)\s*"
+
+
+def _number(text: str) -> str:
+    """Regex of a printed number standing alone (not part of a longer number)."""
+    return r"(?<![\d.])" + re.escape(text) + r"(?![\d]|\.\d)"
+
+
+def typed_numbers(nb: dict, printed: dict[str, list[str]], *, code: bool = True) -> list[str]:
+    """Where a notebook types one of the ``printed`` numbers again: "cell i: what (text)".
+
+    ``printed`` maps a label to the texts to look for, each a regex (a
+    number, or a range's low-dash-high).  Markdown is searched without its
+    roles (glue, citations, references); code cells when ``code`` is true.
+    """
+    hits = []
+    for i, cell in enumerate(nb["cells"]):
+        if cell["cell_type"] == "markdown":
+            text = _ROLES.sub(" ", "".join(cell["source"]))
+        elif cell["cell_type"] == "code" and code:
+            text = "".join(cell["source"])
+        else:
+            continue
+        for label, patterns in printed.items():
+            for pat in patterns:
+                m = re.search(pat, text)
+                if m:
+                    hits.append(f"cell {i}: {label} ({m.group(0)!r})")
+    return hits
+
+
+def _target_patterns(ids) -> dict[str, list[str]]:
+    """Each target's printed number(s) as regexes: every part of a number or
+    list with two digits or more, and a range as low-dash-high."""
+    from runimpact.book.report import published_parts
+    out = {}
+    for tid in ids:
+        parts = published_parts(tid)
+        if scorecard.target(tid).kind == "range":
+            out[tid] = [r"(?<![\d.])" + re.escape(parts["low"]) + _DASH + _number(parts["high"])]
+        else:
+            out[tid] = [_number(p) for k, p in parts.items()
+                        if (k or len(parts) == 1) and len(p.replace(".", "").lstrip("0")) >= 2]
+    return out
+
+
+def _chapter_targets() -> list[str]:
+    """The numeric targets the chapter compares with or quotes."""
+    ids = [t.id for t in scorecard.load_targets()
+           if scorecard.planned_chapter(t) == "liu-nigg" and t.kind in ("number", "range")]
+    return ids + ["fg96.k_leg_range"]
+
+
+def test_typed_numbers_finds_retyped_values():
+    nb = {"cells": [
+        {"cell_type": "markdown", "source": ["about 23 ms, {glue:text}`ln00.hard.impact_time` ms"]},
+        {"cell_type": "markdown", "source": ["the 6–16 kN/m range; 0.23 s; 123 N; 16.3"]},
+        {"cell_type": "code", "source": ["T = 0.023  # s\n", "x = 23e-3\n"]}]}
+    k_range = _target_patterns(["nl99.k_variation_range"])["nl99.k_variation_range"]
+    pats = {"t": [_number("23")], "k": k_range}
+    assert typed_numbers(nb, pats) == ["cell 0: t ('23')", "cell 1: k ('6–16')", "cell 2: t ('23')"]
+    assert typed_numbers(nb, pats, code=False) == ["cell 0: t ('23')", "cell 1: k ('6–16')"]
+    assert typed_numbers({"cells": nb["cells"][:1]}, {"glued only": [_number("9")]}) == []
+
+
+def test_chapter_types_no_published_number():
+    """The chapter reads every published number from the targets table (glue in
+    the prose, scorecard.published in code): none of them is typed in a cell."""
+    nb = json.loads(CHAPTER.read_text(encoding="utf-8"))
+    ids = _chapter_targets()
+    assert {"ln00.hard.impact_time", "nl99.discussion.dz", "nl99.k_variation_range",
+            "nl99.masses.prose", "nl99.hard.impact_peak", "nl99.sweep.dz_range"} <= set(ids)
+    assert typed_numbers(nb, _target_patterns(ids)) == []
+
+
+def test_chapter_prose_types_no_model_parameter():
+    """The catalogue's parameters of the LN model and the study's conditions are
+    read from the model in the prose, not typed."""
+    nb = json.loads(CHAPTER.read_text(encoding="utf-8"))
+    vals = {s: ln.ln_model(s).values() for s in ("hard", "soft")}
+    h = vals["hard"]
+    texts = {f"{k} [kg]": [f"{h[k]:.2f}", f"{h[k]:g}"] for k in ("m1", "m3", "m4")}
+    texts["total mass [kg]"] = [f"{sum(h[f'm{i}'] for i in range(1, 5)):.2f}"]
+    texts.update({f"{k} [N s/m]": [f"{h[k]:g}"] for k in ("c1", "c2", "c4")})
+    texts.update({f"{k} {s}": [f"{vals[s][k]:g}"] for k in ("b", "d") for s in vals})
+    printed = {k: [_number(t) for t in v if len(t.replace(".", "").lstrip("0")) >= 2]
+               for k, v in texts.items()}
+    printed["v0 [m/s]"] = [_number(f"{ln.V0:g}")]      # one digit, but no other number here reads so
+    assert typed_numbers(nb, printed, code=False) == []
+
+
+def test_constants_are_the_targets():
+    assert ln.LN00_PEAK_TIME == pytest.approx(1e-3 * scorecard.published("ln00.hard.impact_time"))
+    assert ln.DZ_DISCUSSION == pytest.approx(scorecard.published("nl99.discussion.dz", si=True))
+    assert ln.K_VARIATION == scorecard.published("nl99.k_variation_range", si=True)
+    upper_rigid, upper_wob, lower_rigid, lower_wob = scorecard.published("nl99.masses.prose")
+    assert ln.MASSES_1999 == {"m1": lower_rigid, "m2": lower_wob, "m3": upper_rigid, "m4": upper_wob}
+    assert ln.V0 == model("liu-nigg").values()["v1_0"]
+    for i, (k, c) in ln.COUPLING_GRID.items():
+        assert k[-1] == ln.K_VARIATION[1] and np.all(np.diff(k) == 1e3)
+    assert (ln.K4_GRID["k4"][0], ln.K4_GRID["k4"][-1]) == ln.K_VARIATION

@@ -1,7 +1,7 @@
 """The four-body Liu & Nigg (LN) model: Nigg & Liu (1999) reproduced and investigated.
 
 Nigg & Liu (1999) simulated the LN model (catalogue ``"liu-nigg"``) with a
-hard and a soft shoe, touchdown velocity 0.6 m/s for all four masses and all
+hard and a soft shoe, one touchdown velocity (:data:`V0`) for all four masses and all
 springs unstretched, and report the vertical impact force peak ``Fzi`` and
 the maximal vertical loading rate ``Gzi`` (Results and Fig 2b).  Their
 ``hard1`` and ``hard2`` conditions (Fig 2b caption) lower, in the hard-shoe
@@ -62,8 +62,10 @@ Maximal vertical displacement of the upper rigid mass, ``d_z`` [m]
 
 Published values
     Read from the targets file through :func:`runimpact.book.scorecard.published`
-    (:func:`published_fzi`, :func:`published_gzi`, :func:`published_ranges`),
-    never typed here.
+    (:func:`published_fzi`, :func:`published_gzi`, :func:`published_ranges`,
+    :data:`LN00_PEAK_TIME`, :data:`DZ_DISCUSSION`, :data:`K_VARIATION`,
+    :data:`MASSES_1999`), never typed here; the model's parameters and the
+    touchdown velocity (:data:`V0`) from the catalogue.
 
 Conventions are the library's: SI units, displacements downward from
 touchdown, GRF upward.
@@ -114,6 +116,7 @@ __all__ = [
     "LN00_PEAK_TIME",
     "published_ranges",
     "DZ_DISCUSSION",
+    "K_VARIATION",
     "COUPLING_GRID",
     "K4_GRID",
     "PLAUSIBLE",
@@ -166,8 +169,9 @@ __all__ = [
     "sobol_damping_dominates",
 ]
 
-#: Touchdown velocity of every mass, v0 [m/s] (Nigg & Liu 1999).
-V0 = 0.6
+#: Touchdown velocity of every mass, v0 [m/s]: Nigg & Liu's (1999), the
+#: catalogue's default for the model (read from it, not typed here).
+V0 = float(model("liu-nigg").values()["v1_0"])
 #: Simulated time after touchdown [s] (Nigg & Liu 1999 simulated 250 ms).
 T_END = 0.25
 #: Output interval [s] on which peaks and rates are read.
@@ -182,18 +186,27 @@ CONDITIONS: dict[str, tuple[str, dict[str, float]]] = {
     "hard2": ("hard", {"k2": 2.0e3, "c2": 250.0}),
 }
 
-#: The masses as Nigg & Liu's (1999) prose gives them [kg]: lower rigid 6.1,
-#: lower wobbling 12.6, upper rigid 6, upper wobbling 50.3 (total 75 kg).
-#: Liu & Nigg (2000) and the review have m2 = 6.00 and m3 = 12.58: the prose
-#: swaps the two middle masses.
-MASSES_1999: dict[str, float] = {"m1": 6.1, "m2": 12.6, "m3": 6.0, "m4": 50.3}
+#: The order in which Nigg & Liu's (1999) Methods print the masses (target
+#: ``nl99.masses.prose``): upper rigid, upper wobbling, lower rigid, lower wobbling.
+_PROSE_ORDER = ("m3", "m4", "m1", "m2")
+#: The masses as Nigg & Liu's (1999) prose gives them [kg] (target
+#: ``nl99.masses.prose``, read from the targets file).  Liu & Nigg (2000) and
+#: the review have other m2 and m3: the prose swaps the two middle masses.
+MASSES_1999: dict[str, float] = dict(sorted(zip(
+    _PROSE_ORDER, (float(x) for x in scorecard.published("nl99.masses.prose")))))
 
-#: Time of Liu & Nigg's (2000) hard-shoe impact peak [s] ("about 23 ms", the
-#: note of target ``ln00.hard.impact_peak``; not a scored number).
-LN00_PEAK_TIME = 0.023
-#: The "simulated vertical displacement" of the Discussion [m] (14.2 cm; the
-#: note of target ``nl99.sweep.dz_range``, not a scored number).
-DZ_DISCUSSION = 0.142
+#: Time of Liu & Nigg's (2000) hard-shoe impact peak [s] (target
+#: ``ln00.hard.impact_time``, printed in ms; "about" that time).
+LN00_PEAK_TIME = 1e-3 * float(scorecard.published("ln00.hard.impact_time"))
+#: The "simulated vertical displacement" of the Discussion [m] (target
+#: ``nl99.discussion.dz``, printed in cm).
+DZ_DISCUSSION = float(scorecard.published("nl99.discussion.dz", si=True))
+#: The leg-spring stiffness range within which Nigg & Liu say their
+#: variations of k1, k2 and k4 lie, (low, high) [N/m] (target
+#: ``nl99.k_variation_range``; quoted from Farley & Gonzalez 1996, whose own
+#: abstract gives another range, target ``fg96.k_leg_range``).
+K_VARIATION: tuple[float, float] = tuple(
+    float(x) for x in scorecard.published("nl99.k_variation_range", si=True))
 
 
 def published_fzi() -> dict[str, float]:
@@ -230,7 +243,7 @@ def published_gzi() -> dict[str, float]:
 def published_ln00_peak() -> float:
     """Liu & Nigg's (2000) hard-shoe impact peak [N] (target ``ln00.hard.impact_peak``).
 
-    Its time, about 23 ms, is :data:`LN00_PEAK_TIME`.
+    Its time (target ``ln00.hard.impact_time``) is :data:`LN00_PEAK_TIME`.
     """
     return float(scorecard.published("ln00.hard.impact_peak"))
 
@@ -252,22 +265,34 @@ def published_ranges() -> dict[str, tuple[float, float]]:
             for k in ("fzi", "az", "dz")}
 
 
+def _coupling_grid() -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    # Pair i: k_i from its hard1/hard2 value to the upper end of K_VARIATION in
+    # 1 kN/m steps; c_i from its reduced value to twice the typical one in 50 N s/m steps.
+    typical = model("liu-nigg").values()
+    k_hi = K_VARIATION[1]
+    grid = {}
+    for i, cond in ((1, "hard1"), (2, "hard2")):
+        low = CONDITIONS[cond][1]
+        k_lo, c_lo, c_hi = low[f"k{i}"], low[f"c{i}"], 2.0 * typical[f"c{i}"]
+        grid[i] = (np.linspace(k_lo, k_hi, int(round((k_hi - k_lo) / 1e3)) + 1),
+                   np.linspace(c_lo, c_hi, int(round((c_hi - c_lo) / 50.0)) + 1))
+    return grid
+
+
 #: The coupling variations of Figs 4--6 [SI]: pair -> (stiffness values [N/m],
 #: damping values [N s/m]).  The paper does not list its grid; this one
-#: spans from the hard1 / hard2 values to 16 kN/m (the upper end of the
-#: 6--16 kN/m leg stiffness of Farley & Gonzalez 1996 that the paper cites
-#: for its variations) and from the reduced damping to twice the typical one.
-COUPLING_GRID: dict[int, tuple[np.ndarray, np.ndarray]] = {
-    1: (np.linspace(1.0e3, 16.0e3, 16), np.linspace(100.0, 600.0, 11)),
-    2: (np.linspace(2.0e3, 16.0e3, 15), np.linspace(250.0, 1300.0, 22)),
-}
+#: spans from the hard1 / hard2 values to the upper end of the leg-stiffness
+#: range the paper cites for its variations (:data:`K_VARIATION`), and from
+#: the reduced damping to twice the typical one.
+COUPLING_GRID: dict[int, tuple[np.ndarray, np.ndarray]] = _coupling_grid()
 
 #: The variation of the upper-body coupling for the k4 claim [SI]: k4 over
-#: 6--16 kN/m (the range the paper gives for its stiffness variations) and
-#: c4 from half to twice the typical 1900 N s/m (the paper writes "c3", a
-#: damper the model does not have; the upper damper is c4).
-K4_GRID: dict[str, np.ndarray] = {"k4": np.linspace(6.0e3, 16.0e3, 6),
-                                  "c4": np.array([950.0, 1425.0, 1900.0, 2850.0, 3800.0])}
+#: :data:`K_VARIATION` (the range the paper gives for its stiffness
+#: variations) and c4 from half to twice the typical value (the paper writes
+#: "c3", a damper the model does not have; the upper damper is c4).
+K4_GRID: dict[str, np.ndarray] = {
+    "k4": np.linspace(*K_VARIATION, 6),
+    "c4": model("liu-nigg").values()["c4"] * np.array([0.5, 0.75, 1.0, 1.5, 2.0])}
 
 #: Physically plausible ranges of the search variables (see
 #: :func:`search_conditions`): name -> (low, high, reason).
@@ -998,7 +1023,7 @@ class SearchResult:
     checks : dict
         Relative errors [-] of what was *not* fitted: the peaks of the
         other reported conditions (by name), the hard-shoe peak time
-        against Liu & Nigg's 23 ms (``"t_hard"``), and the 20--80 % loading
+        against Liu & Nigg's (:data:`LN00_PEAK_TIME`, ``"t_hard"``), and the 20--80 % loading
         rates against the published Gzi (``"Gzi hard"``, ...).
     reaches : bool
         Whether every fitted peak is within :data:`DEFAULT_RTOL` of the published one.
@@ -1413,20 +1438,32 @@ _DISCREPANCY = ("Known Liu-Nigg discrepancy: Zadpoor & Nikooyan (2006) showed th
 _FZI = ("Fzi = first GRF maximum within 100 ms of prominence >= 2 % of the maximum "
         "(metrics.impact_peak, rule 'simulated')")
 
-_GRID_TEXT = ("k1 1-16 kN/m x c1 100-600 N s/m and k2 2-16 kN/m x c2 250-1300 N s/m "
-              "(liu_nigg.COUPLING_GRID: from the hard1/hard2 values to 16 kN/m and twice the "
-              "typical damping; the paper does not list its grid), hard shoe, 0.6 m/s, "
-              "springs unstretched")
+def _span(values, scale: float = 1.0) -> str:
+    """'low-high' of an array of grid values, scaled (e.g. 1e-3 for N/m -> kN/m)."""
+    return f"{scale * float(np.min(values)):g}-{scale * float(np.max(values)):g}"
+
+
+_GRID_TEXT = (" and ".join(f"k{i} {_span(k, 1e-3)} kN/m x c{i} {_span(c)} N s/m"
+                           for i, (k, c) in COUPLING_GRID.items())
+              + f" (liu_nigg.COUPLING_GRID: from the hard1/hard2 values to "
+                f"{1e-3 * K_VARIATION[1]:g} kN/m and twice the typical damping; the paper does "
+                f"not list its grid), hard shoe, {V0:g} m/s, springs unstretched")
 
 
 @reproduces("nl99.hard.impact_peak", "nl99.soft.impact_peak", "nl99.hard.loading_rate",
-            "nl99.soft.loading_rate", "ln00.hard.impact_peak", "nl99.hard1.impact_peak",
-            "nl99.hard2.impact_peak", "nl99.hard12.loading_rate", chapter="liu-nigg")
+            "nl99.soft.loading_rate", "ln00.hard.impact_peak", "ln00.hard.impact_time",
+            "nl99.hard1.impact_peak", "nl99.hard2.impact_peak", "nl99.hard12.loading_rate",
+            "nl99.masses.prose", "nl99.k_variation_range", chapter="liu-nigg")
 def published_conditions() -> Mapping[str, Outcome]:
-    """Impact peaks [N] and maximal loading rates of the published conditions.
+    """Impact peaks [N], their time and maximal loading rates of the published conditions.
 
     The loading rates are computed in N/s and reported in N/ms, the unit of
-    the targets.
+    the targets; the peak time in ms.  Two rows compare the set-up the
+    paper states with the one it simulates: the masses of the 1999 prose
+    with the model's (Liu & Nigg 2000), in the printed order [kg], and the
+    stiffness range within which the paper says its variations of k1, k2
+    and k4 lie with the lowest and highest of those stiffnesses in the
+    paper's own conditions (typical, hard1, hard2) [kN/m].
 
     Returns
     -------
@@ -1444,7 +1481,29 @@ def published_conditions() -> Mapping[str, Outcome]:
     p = peaks["hard"]
     out["ln00.hard.impact_peak"] = Outcome(
         p.value, f"{_setup('hard')}. {_FZI}: {p.value:.0f} N at {1e3 * p.time:.1f} ms, where Liu & "
-                 f"Nigg (2000) report about {1e3 * LN00_PEAK_TIME:.0f} ms. {_DISCREPANCY}")
+                 f"Nigg (2000) report about {1e3 * LN00_PEAK_TIME:g} ms. {_DISCREPANCY}")
+    out["ln00.hard.impact_time"] = Outcome(
+        1e3 * p.time, f"{_setup('hard')}. Time of the impact peak ({_FZI}), a sample instant of the "
+                      f"{DT * 1e3:g} ms grid: {1e3 * p.time:.1f} ms, against the about "
+                      f"{1e3 * LN00_PEAK_TIME:g} ms of Liu & Nigg (2000) (their impact peak: target "
+                      f"ln00.hard.impact_peak). {_DISCREPANCY}")
+    vals = ln_model("hard").values()
+    prose = [vals[k] for k in _PROSE_ORDER]
+    out["nl99.masses.prose"] = Outcome(
+        prose, "The model's masses (Liu & Nigg 2000, the review's Table 2) in the order the 1999 "
+               "Methods print them (upper rigid, upper wobbling, lower rigid, lower wobbling): "
+               + " / ".join(f"{x:g}" for x in prose) + " kg, total "
+               f"{sum(prose):.2f} kg. The prose swaps the two middle masses; the chapter simulates "
+               "the 2000 masses and keeps the prose's as a variant (liu_nigg.MASSES_1999).")
+    ks = [ln_model(c).values()[k] / 1e3 for c in ("hard", "hard1", "hard2")
+          for k in ("k1", "k2", "k4")]
+    out["nl99.k_variation_range"] = Outcome(
+        (min(ks), max(ks)),
+        f"Lowest and highest of k1, k2 and k4 over the paper's typical system and its hard1 and "
+        f"hard2 conditions (Fig 2b caption): {min(ks):g}-{max(ks):g} kN/m. The paper says its "
+        f"variations lie within the quoted range, but hard1 and hard2 lower k1 and k2 below it. "
+        f"The chapter's sweeps span from the hard1/hard2 values to the range's upper end "
+        f"({_GRID_TEXT}). Farley & Gonzalez's own abstract gives another range (fg96.k_leg_range).")
     for c in ("hard", "soft"):
         r = runs[c]
         lr = _per_ms(res[c].gzi_max)
@@ -1475,9 +1534,11 @@ def published_conditions() -> Mapping[str, Outcome]:
 
 
 @reproduces("nl99.sweep.fzi_range", "nl99.sweep.az_range", "nl99.sweep.dz_range",
-            chapter="liu-nigg")
+            "nl99.discussion.dz", chapter="liu-nigg")
 def sweep_ranges() -> Mapping[str, Outcome]:
     """Ranges of Fzi [BW], a_z [g] and d_z [mm] over the coupling sweeps (Figs 4--6).
+
+    Also the typical system's d_z [cm] against the Discussion's displacement.
 
     Returns
     -------
@@ -1491,7 +1552,9 @@ def sweep_ranges() -> Mapping[str, Outcome]:
     n = sum(s.fzi_bw.size for s in sw.values())
     typ = sweep_ln({}).metrics[0]
     lo, hi = rng["dz_mm"]
-    inside = lo / 10 <= DZ_DISCUSSION * 1e2 <= hi / 10
+    dz_cm = 1e2 * DZ_DISCUSSION
+    inside = lo / 10 <= dz_cm <= hi / 10
+    p_lo, p_hi = published_ranges()["dz"]
     return {
         "nl99.sweep.fzi_range": Outcome(
             rng["fzi_bw"], f"{n} runs: {_GRID_TEXT}. {_FZI}, divided by the body weight "
@@ -1504,9 +1567,17 @@ def sweep_ranges() -> Mapping[str, Outcome]:
             (lo, hi), f"{n} runs: {_GRID_TEXT}. d_z = max(x3 - x3(0)) over the simulated 250 ms "
                       f"(within the first 100 ms: {rng['dz100_mm'][0]:.0f}-{rng['dz100_mm'][1]:.0f} "
                       f"mm). Typical system {1e3 * typ.dz:.0f} mm. The published mm range is "
-                      f"inconsistent with the Discussion's 14.2 cm; read as cm (72-197 mm) it "
-                      f"brackets 14.2 cm, and the reproduced range {lo / 10:.1f}-{hi / 10:.1f} cm "
-                      f"{'contains' if inside else 'does not contain'} 14.2 cm. {_DISCREPANCY}"),
+                      f"inconsistent with the Discussion's {dz_cm:g} cm; read as cm "
+                      f"({10 * p_lo:g}-{10 * p_hi:g} mm) it "
+                      f"{'brackets' if p_lo <= dz_cm <= p_hi else 'does not bracket'} {dz_cm:g} cm, "
+                      f"and the reproduced range {lo / 10:.1f}-{hi / 10:.1f} cm "
+                      f"{'contains' if inside else 'does not contain'} {dz_cm:g} cm. {_DISCREPANCY}"),
+        "nl99.discussion.dz": Outcome(
+            1e2 * typ.dz, f"d_z = max(x3 - x3(0)) over the simulated 250 ms of the typical system, "
+                          f"hard shoe ({_setup('hard')}): {1e2 * typ.dz:.1f} cm, against the "
+                          f"Discussion's {dz_cm:g} cm (the paper does not say which system). "
+                          f"Over the coupling sweeps d_z spans {lo / 10:.1f}-{hi / 10:.1f} cm "
+                          f"(target nl99.sweep.dz_range, printed in mm). {_DISCREPANCY}"),
     }
 
 
@@ -1532,7 +1603,7 @@ def published_claims() -> Mapping[str, Outcome]:
     out["nl99.claim.damping_dominates"] = Outcome(
         verdict,
         "Test: for each pair i = 1, 2 the elasticity of Fzi to c_i exceeds that to k_i in magnitude "
-        "(central differences, +/-10 % about the typical hard-shoe system, 0.6 m/s, springs "
+        f"(central differences, +/-10 % about the typical hard-shoe system, {V0:g} m/s, springs "
         "unstretched): " + ", ".join(f"e({n}) = {v:.3f}" for n, v in e.items())
         + ". Over the coupling grid: Fzi spans " + "; ".join(
             f"{ranges[i][0]:.3f} BW along c{i} (k{i} typical) vs {ranges[i][1]:.3f} BW along k{i} "
@@ -1563,7 +1634,8 @@ def published_claims() -> Mapping[str, Outcome]:
     dev = {k: 100 * float(np.max(np.abs(v / r - 1))) for k, (r, v) in {**checks, **small}.items()}
     out["nl99.claim.k4_negligible"] = Outcome(
         verdict,
-        f"Test: over k4 = 6-16 kN/m x c4 = 950-3800 N s/m ({len(var)} runs, hard shoe; the paper's "
+        f"Test: over k4 = {_span(K4_GRID['k4'], 1e-3)} kN/m x c4 = {_span(K4_GRID['c4'])} N s/m "
+        f"({len(var)} runs, hard shoe; the paper's "
         f"'c3' does not exist in the model, the upper damper is c4) Fzi and Gzi stay within 2 % "
         f"(the scorecard's tolerance) of the typical system. Largest changes: "
         + ", ".join(f"{k} {v:.2f} %" for k, v in dev.items())
