@@ -143,3 +143,51 @@ def test_student_notebook_has_no_solution(path):
         assert _src(c) not in [_src(s) for s in student["cells"]]
     # Every exercise statement survives.
     assert len(exercises_of(student)) == len(exercises_of(nb))
+
+
+# ---------------------------------------------------------------------------
+# Numbers in the prose: glued, never typed (chapters whose study module says
+# which catalogue values the prose quotes, ``prose_values()``)
+# ---------------------------------------------------------------------------
+
+GLUED_PROSE = {"eom": "runimpact.studies.eom", "two-three-body": "runimpact.studies.two_three_body"}
+_GLUE_ROLE = re.compile(r"\{glue:text\}`([^`]+)`")
+
+
+def _glued_names(nb):
+    """Regexes of the names a chapter's code cells glue (glue_text literals, f-string
+    placeholders as wildcards; glue_targets ids with their parts)."""
+    from runimpact.book.report import published_parts
+
+    code = "\n".join(_src(c) for c in nb["cells"] if c["cell_type"] == "code")
+    out = []
+    for lit in re.findall(r"glue_text\(\s*f?[\"']([^\"']+)[\"']", code):
+        out.append(re.compile("".join(".+" if part.startswith("{") else re.escape(part)
+                                      for part in re.split(r"(\{[^}]*\})", lit) if part) + "$"))
+    for call in re.findall(r"glue_targets\(\s*\[([^\]]*)\]", code):
+        for tid in re.findall(r"[\"']([^\"']+)[\"']", call):
+            for part in published_parts(tid):
+                out.append(re.compile(re.escape(f"{tid}.{part}" if part else tid) + "$"))
+    return out
+
+
+@pytest.mark.parametrize("doc", sorted(GLUED_PROSE))
+def test_prose_numbers_are_glued(doc):
+    import importlib
+
+    nb = _nb(BOOK / f"{doc}.ipynb")
+    values = importlib.import_module(GLUED_PROSE[doc]).prose_values()
+    code = "\n".join(_src(c) for c in nb["cells"] if c["cell_type"] == "code")
+    assert "prose_values()" in code, f"{doc}: the chapter does not glue its prose_values()"
+    markdown = "\n".join(_src(c) for c in nb["cells"] if c["cell_type"] == "markdown")
+    used = set(_GLUE_ROLE.findall(markdown))
+    glued = _glued_names(nb)
+    missing = sorted(n for n in used if n not in values and not any(p.match(n) for p in glued))
+    assert not missing, f"{doc}: pasted but never glued: {missing}"
+    unused = sorted(set(values) - used)
+    assert not unused, f"{doc}: prose_values() the prose never pastes: {unused}"
+    # The catalogue's values with a decimal point are not typed beside the glue.
+    bare = _GLUE_ROLE.sub("", markdown)
+    typed = sorted({v for v in values.values()
+                    if "." in v and len(v) >= 4 and re.search(rf"(?<![\d.]){re.escape(v)}(?![\d])", bare)})
+    assert not typed, f"{doc}: catalogue values typed in the prose: {typed}"

@@ -260,3 +260,39 @@ def test_first_bounce_end_on_a_piecewise_constant_force():
     assert tt.first_bounce_end(t, np.zeros_like(t), mass, v0, g=G) == len(t) - 1   # never moves up
     with pytest.raises(ValueError, match="mass"):
         tt.first_bounce_end(t, f, 0.0, v0)
+
+
+# ------------------------------------------------------------------ numbers the prose pastes
+def test_prose_values_are_the_printed_table_2():
+    """The chapter's glued numbers: the review's Table 2 as printed (read by hand from the review),
+    the catalogue's assumed touchdown velocities and Derrick et al.'s measured ranges."""
+    v = tt.prose_values()
+    assert (v["tt.p.ob_m1"], v["tt.p.ob_m2"], v["tt.p.ob_k1"], v["tt.p.ob_k2"], v["tt.p.ob_c2"]) == (
+        "12.05", "63.45", "122", "11.22", "0.84")
+    assert (v["tt.p.kim_k1"], v["tt.p.kim_k1_N"], v["tt.p.kim_k2"], v["tt.p.kim_k3"], v["tt.p.kim_m1"]) == (
+        "0.05", "50", "94.1", "40.1", "1.12")
+    assert (v["tt.p.der_m1"], v["tt.p.der_M"], v["tt.p.der_share"], v["tt.p.der_k1"], v["tt.p.der_c1"],
+            v["tt.p.der_c1_double"], v["tt.p.der_k2"]) == ("15", "76", "0.197", "78.4", "760", "1520", "34.1")
+    assert (v["tt.p.ms_m1"], v["tt.p.ms_m2"], v["tt.p.ms_k1.A"], v["tt.p.ms_k1.B"]) == ("62", "10", "8.45", "5.32")
+    assert (v["tt.p.two_k1.low"], v["tt.p.two_k1.high"]) == ("78", "122")
+    assert (v["tt.p.v_assumed"], v["tt.p.der_v1"], v["tt.p.der_v2"], v["tt.p.ym_v0"]) == ("1.0", "0.73", "0.66", "0.6")
+    assert v["tt.p.kim_c1v0"] == "170" and v["tt.p.ym_upper"] == "62.92"
+    for name, (lo, hi) in tt.DERRICK_MEASURED.items():
+        scale = 1e3 if name == "stance" else 1.0
+        assert float(v[f"tt.p.measured_{name}.low"]) == pytest.approx(scale * lo)
+        assert float(v[f"tt.p.measured_{name}.high"]) == pytest.approx(scale * hi)
+    assert all(isinstance(t, str) and t for t in v.values())
+
+
+def test_shared_statements_read_the_errata_records():
+    """Kim et al.'s k1, Mizrahi & Susak's 1:6, Özgüven & Berme's lower and upper body: the rows of
+    comparison() are the errata records' (verdict and evidence written once)."""
+    from runimpact.book import errata as er
+
+    rows = tt.comparison()
+    for key in er.SHARED:
+        rec = er.record(key)
+        mine = [r for r in rows if r.note == rec.note and r.published == rec.as_dict()["printed"]]
+        assert len(mine) == 1, key
+        assert mine[0].verdict == er.verdict(rec) and mine[0].reproduced == rec.as_dict()["derived"]
+    assert "implausible" not in {r.verdict for r in rows}

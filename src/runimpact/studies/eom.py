@@ -33,8 +33,9 @@ def prose_values() -> dict[str, str]:
     types one: Özgüven & Berme's lower mass ``m1`` [kg] and mass ratio
     ``m1/m2`` [-]; Kim et al.'s printed ``k1`` [kN/m], its thousandfold
     [kN/m], the static compression of ``k1`` under the whole body [m], the
-    body's bounce on ``k1`` [Hz] and ``k1`` (thousandfold) in series with
-    ``k3`` [kN/m]; the LN model's touchdown velocity [m/s] and the damping
+    body's bounce on ``k1`` [Hz], the lowest natural frequency with the
+    thousandfold ``k1`` [Hz] (:func:`runimpact.linear.modes`) and that ``k1``
+    in series with ``k3`` [kN/m]; the LN model's touchdown velocity [m/s] and the damping
     power of the misprinted ``C`` at unit velocities of ``m3`` and ``m4``
     (``c1 - c4``, [W]) with its two terms [N s/m].
 
@@ -44,10 +45,12 @@ def prose_values() -> dict[str, str]:
     """
     import math
 
+    from .. import linear
     from ..catalogue import model
 
     ob = model("ozguven-berme").params
-    kv = model("kim").params
+    kim = model("kim")
+    kv = kim.params
     mass = kv["m1"] + kv["m2"] + kv["m3"]
     k1_1000 = 1000 * kv["k1"]
     ln = model("liu-nigg").params
@@ -63,10 +66,11 @@ def prose_values() -> dict[str, str]:
         "eom.kim_sag": f"{mass * kv['g'] / kv['k1']:.0f}",
         "eom.kim_f1": f"{math.sqrt(kv['k1'] / mass) / (2 * math.pi):.2f}",
         "eom.kim_series": f"{1 / (1 / k1_1000 + 1 / kv['k3']) / 1e3:.0f}",
+        "eom.kim_f1_1000": f"{linear.modes(kim.with_params(k1=k1_1000)).frequencies[0]:.0f}",
         "eom.ln_v0": f"{v0.pop():g}",
         "eom.ln_c1": f"{ln['c1']:g}",
         "eom.ln_c4": f"{ln['c4']:g}",
-        "eom.ln_power": f"{ln['c1'] - ln['c4']:g}",
+        "eom.ln_power": f"{ln['c1'] - ln['c4']:g}".replace("-", "\u2212"),
     }
 
 

@@ -142,6 +142,7 @@ __all__ = [
     "LowestThreshold",
     "lowest_threshold",
     "comparison",
+    "prose_values",
 ]
 
 #: Simulated time after touchdown [s]: long enough for every take-off of the
@@ -1272,3 +1273,68 @@ def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
                               "for every model" if all(two.values()) else "not for every model",
                               "each model as published"))
     return rows
+
+
+def _one_velocity(m: MSDModel) -> float:
+    vs = {float(m.params[v]) for v in m.touchdown_velocity}
+    if len(vs) != 1:
+        raise ValueError(f"{m.name}: the masses touch down at different velocities {sorted(vs)}")
+    return vs.pop()
+
+
+def prose_values() -> dict[str, str]:
+    """The catalogue's numbers (and Derrick et al.'s measured ranges) that the chapter's prose quotes.
+
+    Glue name -> text, so that the chapter's Markdown pastes them with
+    ``{glue:text}`` and never types one: the Table 2 values of the five
+    models as the catalogue declares them (masses [kg], stiffnesses [kN/m],
+    dampings [N s/m], printed ``c2`` [kN s/m]), the touchdown velocities the
+    catalogue assumes or takes from the papers [m/s], the simulated time
+    :data:`T_END` [s], the impact-peak rule's prominence [%] and window [ms]
+    (:mod:`runimpact.metrics`), and :data:`DERRICK_MEASURED` (impact and
+    active peak [BW], stance time [ms]).
+
+    Returns
+    -------
+    dict of str to str
+    """
+    msa = catalogue_model("mizrahi-susak", subject="A")
+    msb = catalogue_model("mizrahi-susak", subject="B")
+    ob = catalogue_model("ozguven-berme")
+    der = catalogue_model("derrick")
+    kim = catalogue_model("kim")
+    ym = catalogue_model("yue-mester-3")
+    pa, pb, po, pd, pk, py = (m.params for m in (msa, msb, ob, der, kim, ym))
+    v_assumed = {_one_velocity(m) for m in (msa, msb, ob, kim)}
+    if len(v_assumed) != 1:
+        raise ValueError(f"the catalogue assumes different touchdown velocities {sorted(v_assumed)}")
+    linear_k1 = [p["k1"] for p in (po, pd)]
+    out = {
+        "tt.p.v_assumed": f"{v_assumed.pop():.1f}",
+        "tt.p.der_v1": f"{pd['v1_0']:g}", "tt.p.der_v2": f"{pd['v2_0']:g}",
+        "tt.p.ym_v0": f"{_one_velocity(ym):g}",
+        "tt.p.t_end": f"{T_END:g}",
+        "tt.p.prominence": f"{100 * metrics.IMPACT_MIN_PROMINENCE:g}",
+        "tt.p.impact_window": f"{1e3 * metrics.IMPACT_MAX_TIME:g}",
+        "tt.p.g": f"{G:g}",
+        "tt.p.ms_m1": f"{pa['m1']:g}", "tt.p.ms_m2": f"{pa['m2']:g}",
+        "tt.p.ms_k1.A": f"{pa['k1'] / 1e3:g}", "tt.p.ms_k1.B": f"{pb['k1'] / 1e3:g}",
+        "tt.p.two_k1.low": f"{min(linear_k1) / 1e3:.0f}", "tt.p.two_k1.high": f"{max(linear_k1) / 1e3:.0f}",
+        "tt.p.ob_m1": f"{po['m1']:g}", "tt.p.ob_m2": f"{po['m2']:g}",
+        "tt.p.ob_k1": f"{po['k1'] / 1e3:g}", "tt.p.ob_k2": f"{po['k2'] / 1e3:g}",
+        "tt.p.ob_c2": f"{po['c2'] / 1e3:.2f}",
+        "tt.p.der_m1": f"{pd['m1']:g}", "tt.p.der_M": f"{pd['m1'] + pd['m2']:g}",
+        "tt.p.der_share": f"{pd['m1'] / (pd['m1'] + pd['m2']):.3f}",
+        "tt.p.der_k1": f"{pd['k1'] / 1e3:g}", "tt.p.der_k1_N": f"{pd['k1']:g}",
+        "tt.p.der_c1": f"{pd['c1']:g}", "tt.p.der_c1_double": f"{2 * pd['c1']:g}",
+        "tt.p.der_k2": f"{pd['k2'] / 1e3:g}",
+        "tt.p.kim_k1": f"{pk['k1'] / 1e3:g}", "tt.p.kim_k1_N": f"{pk['k1']:g}",
+        "tt.p.kim_k2": f"{pk['k2'] / 1e3:g}", "tt.p.kim_k3": f"{pk['k3'] / 1e3:g}",
+        "tt.p.kim_m1": f"{pk['m1']:g}", "tt.p.kim_c1v0": f"{pk['c1'] * pk['v1_0']:g}",
+        "tt.p.ym_upper": f"{py['m34']:g}",
+    }
+    for name, (lo, hi) in DERRICK_MEASURED.items():
+        scale, fmt = (1e3, "g") if name == "stance" else (1.0, "g")
+        out[f"tt.p.measured_{name}.low"] = format(scale * lo, fmt)
+        out[f"tt.p.measured_{name}.high"] = format(scale * hi, fmt)
+    return out
