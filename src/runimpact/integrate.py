@@ -786,45 +786,11 @@ def _level_crossing(t, f, i_below, i_above, m, level):
     return t[i_below] + (level - fa) * (t[i_above] - t[i_below]) / (fb - fa)
 
 
-@_jit(_f64(_vec, _vec, _i64, _f64, types.boolean), error_model="numpy")
-def longest_above(t, f, m, level, interpolate):
-    """Longest stretch of ``f[:m] > level`` [s].
-
-    With ``interpolate``, :func:`runimpact.metrics.stance_time`: ends
-    interpolated linearly between the samples either side of the level (a
-    stretch touching an end of the record starts at ``t[0]`` or ends at
-    ``t[m-1]``); without, from its first to its last sample (the stance
-    duration check of :mod:`runimpact.metrics`).  0 if ``f`` never exceeds
-    ``level``.
-    """
-    best = 0.0
-    found = False
-    i = 0
-    while i < m:
-        if f[i] > level:
-            a = i
-            while i < m and f[i] > level:
-                i += 1
-            b = i                      # one past the last sample above
-            if interpolate:
-                t_on = t[0] if a == 0 else _level_crossing(t, f, a - 1, a, m, level)
-                t_off = t[m - 1] if b == m else _level_crossing(t, f, b, b - 1, m, level)
-            else:
-                t_on = t[a]
-                t_off = t[b - 1]
-            d = t_off - t_on
-            if not found or d > best:
-                best = d
-                found = True
-        else:
-            i += 1
-    return best
-
-
 @_jit(types.UniTuple(_f64, 2)(_vec, _vec, _i64, _f64), error_model="numpy")
 def _longest_above_both(t, f, m, level):
-    """``(longest_above(t, f, m, level, False), longest_above(t, f, m, level, True))``
-    in one pass (each chooses its own longest stretch, as the two calls do)."""
+    """``(longest_above(t, f, m, level, False), longest_above(t, f, m, level, True))``:
+    the longest stretch above ``level`` from its first to its last sample, and
+    with its ends interpolated, each the longest by its own measure."""
     best_p = 0.0
     best_i = 0.0
     found = False
@@ -847,6 +813,21 @@ def _longest_above_both(t, f, m, level):
         else:
             i += 1
     return best_p, best_i
+
+
+@_jit(_f64(_vec, _vec, _i64, _f64, types.boolean), error_model="numpy")
+def longest_above(t, f, m, level, interpolate):
+    """Longest stretch of ``f[:m] > level`` [s].
+
+    With ``interpolate``, :func:`runimpact.metrics.stance_time`: ends
+    interpolated linearly between the samples either side of the level (a
+    stretch touching an end of the record starts at ``t[0]`` or ends at
+    ``t[m-1]``); without, from its first to its last sample (the stance
+    duration check of :mod:`runimpact.metrics`).  0 if ``f`` never exceeds
+    ``level``.
+    """
+    plain, interpolated = _longest_above_both(t, f, m, level)
+    return interpolated if interpolate else plain
 
 
 #: Names of the per-run measures of :func:`sweep_measures_serial` (columns of its output).
