@@ -1,21 +1,22 @@
 """Cushioning and tibial loading (Miller & Hamill 2009): the chapter's study.
 
-Miller & Hamill (2009) simulated two runners -- a man of 77.1 kg and a
-woman of 58.2 kg -- with a planar musculoskeletal model: Hill muscles
+Miller & Hamill (2009) simulated two runners, a man and a woman
+(:data:`SUBJECTS`), with a planar musculoskeletal model: Hill muscles
 (Appendix B), wobbling masses (Appendix A) and three contact elements under
 each foot.  This module computes
 
 - what the paper's appendices determine without its subjects' data: the
-  series elastic element's force at 4 % strain (``mh09.muscle.sec``), with
-  the paper's K and C_K (:mod:`runimpact.muscles`); the damping ratio,
+  series elastic element's force at the paper's design strain
+  (:data:`SEC_DESIGN_STRAIN`, ``mh09.muscle.sec``), with the paper's K and
+  C_K (:mod:`runimpact.muscles`); the damping ratio,
   stiffness and damping of the thigh and calf wobbling masses of the two
   subjects (``mh09.wobble.thigh``, ``mh09.wobble.calf``) from the printed
   damped frequencies and damping rates, de Leva's segment masses and the
   paper's wobbling fractions (:mod:`runimpact.wobbling`);
 - the softer / normal / harder shoe comparison (section 2.6 and 3.2) on any
   musculoskeletal model and initial state (:func:`shoe_comparison`): heel
-  elements whose impact-test chord slopes are the published 50 / 214 / 400
-  kN/m (:func:`heel_elements`, through
+  elements whose impact-test chord slopes are the published ones
+  (``mh09.shoe.slopes``, :func:`heel_slopes`; :func:`heel_elements`, through
   :func:`runimpact.contact.solve_for_slope`) swapped into the model's heel
   contact while the muscle excitations stay fixed, and for each shoe the
   impact peak, the 20--80 % loading rate, the peak tibial compression and
@@ -43,7 +44,7 @@ Decisions (each stated in the scorecard notes)
 - The rows carry the closed-form identification, the damping ratio of the
   under-damped theory that the paper says it used; the paper's printed
   iteration (A2 with the undamped frequency, iterated with A3) is reported
-  beside it and differs by 2--4 % in zeta.
+  beside it and gives a slightly lower zeta (:func:`wobble_checks`).
 - Status of the wobbling rows (published value "computed", so the study
   decides by an explicit test, :func:`wobble_checks`): ``reproduced`` when
   (i) the closed-form k and c, as a free vibration, return the printed f_DN
@@ -57,8 +58,8 @@ Decisions (each stated in the scorecard notes)
   (Aerts & De Clercq's pendulum, :data:`HEEL_TEST`), with the 20--80 %
   chord as the slope: the paper gives neither the element's parameters nor
   the test nor the slope's definition.
-- The impact phase is the first 40 ms of stance (:data:`IMPACT_PHASE`), as
-  the paper analysed.  The impact peak is the paper's outcome, the largest
+- The impact phase is the paper's (:data:`IMPACT_PHASE`, the first part of
+  stance that it analysed).  The impact peak is the paper's outcome, the largest
   vertical GRF of the impact phase; the loading rate is the paper's, the
   slope between 20 and 80 % "of the time from heel-strike to the impact
   peak" (:func:`runimpact.metrics.loading_rate_mean` over that window);
@@ -72,9 +73,9 @@ Decisions (each stated in the scorecard notes)
   dorsiflexion during impact (following the rapid plantarflexion
   immediately after heel-strike)").
 - Every maximum over the phase is flagged when it is the phase's last sample
-  (:data:`EDGE_MEASURES`): a force still rising at 40 ms has no peak there.
-  On the tracked model the softer heel delays the forefoot's landing past
-  40 ms, so its impact peak, compression and shear are such values and its
+  (:data:`EDGE_MEASURES`): a force still rising at the phase's end has no
+  peak there.  On the tracked model the softer heel delays the forefoot's
+  landing past the phase, so its impact peak, compression and shear are such values and its
   ankle still plantarflexes; the notes say so and give the measures on the
   shortest phase that holds every shoe's impact peak
   (:func:`impact_event_window`).  :func:`window_sensitivity` gives the
@@ -83,7 +84,8 @@ Decisions (each stated in the scorecard notes)
 - ``mh09.claim.lr_better_surrogate`` is decided by :data:`SURROGATE_TEST`
   (:func:`claim_test`): the compression must rank the shoes as the loading
   rate does, the impact peak must follow it less well, and the verdict must
-  not rest on values at the phase's end nor change on phases of 30 and 50 ms.
+  not rest on values at the phase's end nor change on the other phases of
+  :data:`WINDOWS`.
 """
 
 from __future__ import annotations
@@ -106,7 +108,8 @@ from ..book.report import ComparisonRow
 from ..book.scorecard import Outcome, reproduces
 from ..constants import G
 
-__all__ = ["CHAPTER", "SEC_ID", "WOBBLE_IDS", "SUBJECTS", "Subject", "sec_force_at_four_percent",
+__all__ = ["CHAPTER", "SEC_ID", "WOBBLE_IDS", "SUBJECTS", "Subject", "SEC_DESIGN_STRAIN",
+           "sec_force_at_four_percent",
            "subject_wobbling", "wobble_values", "wobble_checks", "wobble_outcome", "sec_check",
            "wobbling_check", "wobble_table", "literal_eccentric_velocity", "comparison",
            "IMPACT_PHASE", "CONDITIONS", "SHOE_IDS", "CLAIM_ID", "HEEL_TEST", "SURROGATE_TEST",
@@ -149,19 +152,27 @@ class Subject:
     stature: float
 
 
-#: The paper's subjects (Methods 2.1 and 2.2).
+#: The paper's subjects, the chapter's one record of them: height and body mass from Methods 2.1
+#: ("height 1.84 m, mass 77.1 kg"; "1.66 m, 58.2 kg"), the running speed from 2.3, the subjects'
+#: self-reported 5-km training paces ("male: 4.5 m s-1; female: 3.1 m s-1").  Inputs of the
+#: study, not results: the targets table holds the numbers the study is compared with.
 SUBJECTS = (Subject("male", 77.1, "male", 4.5, 1.84), Subject("female", 58.2, "female", 3.1, 1.66))
+
+#: The SEC strain at which Miller & Hamill's K and C_K were chosen to give F_o [-] (Appendix B.5:
+#: "each muscle model produced Fo when the SEC was extended by 4% of its unloaded length", after
+#: Ettema & Huijing 1989).  An input of ``mh09.muscle.sec``, whose published value is the force.
+SEC_DESIGN_STRAIN = 0.04
 
 
 def sec_force_at_four_percent(k: float = _mu.SEC_K, ck: float = _mu.SEC_CK) -> float:
-    """F_m / F_o of the SEC (B11--B12) at 4 % strain [-].
+    """F_m / F_o of the SEC (B11--B12) at the paper's design strain :data:`SEC_DESIGN_STRAIN` [-].
 
     Parameters
     ----------
     k, ck : float, optional
         SEC stiffness K and scaling coefficient C_K [-] (the paper's by default).
     """
-    return _mu.sec_force(1.04, 1.0, 1.0, k, ck)
+    return _mu.sec_force(1.0 + SEC_DESIGN_STRAIN, 1.0, 1.0, k, ck)
 
 
 def subject_wobbling(subject: Subject, segment: str, *, sigma_unit: str = "1/s",
@@ -260,9 +271,10 @@ def wobble_outcome(segment: str, subjects=SUBJECTS) -> Outcome:
 
 @reproduces(SEC_ID, chapter=CHAPTER)
 def sec_check() -> Mapping[str, Outcome]:
-    """``mh09.muscle.sec``: the SEC force at 4 % strain with K = 92.08, C_K = 0.0258 [F_o]."""
+    """``mh09.muscle.sec``: the SEC force at :data:`SEC_DESIGN_STRAIN` with the paper's K and C_K [F_o]."""
     value = sec_force_at_four_percent()
-    note = (f"F_m/F_o = C_K (exp(0.04 K) - 1) with K = {_mu.SEC_K:g}, C_K = {_mu.SEC_CK:g} (B11-B12); "
+    note = (f"F_m/F_o = C_K (exp({SEC_DESIGN_STRAIN:g} K) - 1) with K = {_mu.SEC_K:g}, C_K = {_mu.SEC_CK:g} "
+            "(B11-B12); "
             f"the strain at which F_m = F_o exactly is ln(1 + 1/C_K)/K = {100 * _mu.sec_strain_at_fo():.4f} %. "
             "Judged at the printed precision of 1.000 (half a unit in its last digit), rtol 0.")
     return {SEC_ID: Outcome(value, note, rtol=0.0)}
@@ -364,8 +376,12 @@ def comparison() -> list[ComparisonRow]:
 # The shoe comparison (sections 2.6 and 3.2): softer / normal / harder heel elements
 # ====================================================================================
 
-#: The impact phase Miller & Hamill analysed: the first 40 ms of stance [s].
+#: The impact phase Miller & Hamill analysed [s] (2.6: "only the initial impact phase (first 40 ms)
+#: was analysed").
 IMPACT_PHASE = 0.040
+#: Impact phases [s] over which the chapter checks how the measures and the claim's test depend on
+#: the phase's length (the paper's :data:`IMPACT_PHASE` and 10 ms either side of it).
+WINDOWS = (IMPACT_PHASE - 0.010, IMPACT_PHASE, IMPACT_PHASE + 0.010)
 #: The three shoes, softest first.
 CONDITIONS = ("softer", "normal", "harder")
 #: Scorecard rows of the shoe comparison, by what they hold.
@@ -386,7 +402,8 @@ HEEL_TEST: Mapping[str, float] = {"mass": float(_ct.WRIGHT_PENDULUM["mass"]),
 
 #: The test of ``mh09.claim.lr_better_surrogate``, stated before it is computed.
 SURROGATE_TEST = (
-    "With the paper's measures (the first 40 ms of stance; the loading rate between 20 and 80 % of the "
+    f"With the paper's measures (the first {1e3 * IMPACT_PHASE:.0f} ms of stance; the loading rate between "
+    "20 and 80 % of the "
     "time from heel-strike to the impact peak), over the three shoes (softer, normal, harder), the claim "
     "holds when (1) the peak tibial compression ranks the shoes in the same order as the loading rate "
     "(both rise, or both fall, from one shoe to the next), (2) the impact peak follows the compression "
@@ -394,7 +411,8 @@ SURROGATE_TEST = (
     "from the softer to the harder shoe is smaller in magnitude than the loading rate's, and (3) the "
     "verdict does not rest on the phase's end: no shoe's impact peak or peak compression is the last "
     "sample of the phase (a force still rising there is not a peak), and (1) and (2) give the same verdict "
-    "on impact phases of 30 and 50 ms. Otherwise the claim fails.")
+    "on impact phases of "
+    + " and ".join(f"{1e3 * w:.0f}" for w in WINDOWS if w != IMPACT_PHASE) + " ms. Otherwise the claim fails.")
 
 
 def heel_slopes() -> dict[str, float]:
@@ -510,7 +528,7 @@ def stance_measures(result: _ms.MusculoskeletalResult, *, window: float = IMPACT
     result : runimpact.musculoskeletal.MusculoskeletalResult
         ``t[0]`` is heel-strike.
     window : float
-        Length of the impact phase [s] (the paper's 40 ms by default).
+        Length of the impact phase [s] (the paper's, :data:`IMPACT_PHASE`, by default).
 
     Returns
     -------
@@ -643,7 +661,7 @@ def shoe_comparison(model: _ms.MusculoskeletalModel, simulate_kwargs: Mapping[st
         [s] (the initial state ``q0``, ``u0``, ``com_velocity``, ...).
     heel_slopes : mapping, optional
         Condition -> impact-test chord slope [N/m] (default
-        :func:`heel_slopes`, the paper's 50 / 214 / 400 kN/m).
+        :func:`heel_slopes`, the published slopes ``mh09.shoe.slopes``).
     window : float
         The impact phase [s].
     test : mapping
@@ -746,8 +764,8 @@ def paper_surrogate_tests() -> dict[str, SurrogateTest]:
     peak and of the compression [N], not their levels.  The levels are taken
     as one body weight plus the change: the orders are the printed ones, and
     the impact peak's relative change is then its change in body weights
-    (the paper's +2 % and -7 %), an upper bound for a peak of at least one
-    body weight.
+    (the percentages in the notes of the impact-change rows), an upper bound
+    for a peak of at least one body weight.
     """
     out = {}
     for s in SUBJECTS:
@@ -762,10 +780,6 @@ def paper_surrogate_tests() -> dict[str, SurrogateTest]:
         out[s.label] = surrogate_test(lr, ip, tc)
     return out
 
-
-#: Impact phases [s] over which the chapter checks how the measures and the claim's test depend on
-#: the phase's length (the paper's 40 ms and 10 ms either side of it).
-WINDOWS = (0.030, 0.040, 0.050)
 
 
 def window_sensitivity(comp: ShoeComparison, windows: Sequence[float] = WINDOWS) -> dict:

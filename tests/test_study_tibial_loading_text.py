@@ -1,0 +1,207 @@
+"""The tibial-loading chapter reads Miller & Hamill's numbers; it does not type them.
+
+Each number of the paper that the chapter quotes has one source: a published
+result is a row of the targets table (the ``mh09.*`` rows), a model input is a
+constant of the library (:mod:`runimpact.muscles`, :mod:`runimpact.wobbling`,
+:mod:`runimpact.musculoskeletal`) or the study's record of the paper
+(:data:`runimpact.studies.tibial_loading.SUBJECTS`, ``IMPACT_PHASE``,
+``SEC_DESIGN_STRAIN``).  The chapter's Markdown (prose, exercise statements,
+solutions, figure captions and alt texts) pastes them with ``{glue:text}``;
+its code reads them.  These tests scan the committed notebook for any of those
+numbers typed out, with the values taken from the sources themselves, so a
+changed source changes what is looked for.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import re
+import tokenize
+from pathlib import Path
+
+import pytest
+
+from runimpact import muscles as mu
+from runimpact import musculoskeletal as ms
+from runimpact import wobbling as wb
+from runimpact.book import report, scorecard
+from runimpact.studies import tibial_loading as tl
+
+NOTEBOOK = Path(__file__).resolve().parents[1] / "book" / f"{tl.CHAPTER}.ipynb"
+
+#: Roles and inline code are not typed numbers: ``{glue:text}`tl.phase` ``, ``{numref}`fig-...` ``,
+#: ```wb.MH09_VIBRATION["thigh"]` ``.
+_ROLE = re.compile(r"\{[\w:-]+\}`[^`]*`")
+_CODE = re.compile(r"`[^`\n]*`")
+#: A directive's option line (``:label: tibial-loading-ex1``).
+_OPTION = re.compile(r"^:[\w-]+:.*$", re.M)
+#: A number standing on its own (not part of ``B13``, ``gait10dof18musc`` or ``10^{-9}``'s exponent).
+_NUMBER = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?![\w])(?!\.\d)")
+
+#: Code lines whose float literal equals one of the paper's numbers by coincidence, with the reason.
+ALLOWED_CODE = {
+    "V_AXIS = np.linspace(-12.0, 6.0, 181)": "a CC velocity axis in L_o/s, not Table 1's ankle angle",
+}
+
+
+def _strip_sign(text: str) -> str:
+    return text.lstrip("+-\u2212")
+
+
+def paper_numbers() -> dict[str, str]:
+    """Each number of Miller & Hamill (2009) the chapter may quote, as typed -> its source."""
+    out: dict[str, str] = {}
+    for t in scorecard.load_targets():
+        if not t.source.startswith("miller-hamill-2009"):
+            continue
+        try:
+            parts = report.published_parts(t.id)
+        except ValueError:          # a claim: no number
+            continue
+        for text in [v for k, v in parts.items() if k] or [parts[""]]:
+            out.setdefault(_strip_sign(text), f"target {t.id}")
+    lib = {f"{mu.SEC_K:g}": "mu.SEC_K", f"{mu.SEC_CK:g}": "mu.SEC_CK",
+           f"{mu.ECCENTRIC_PLATEAU:g}": "mu.ECCENTRIC_PLATEAU",
+           f"{100 * ms.TIBIAL_FRACTION:.0f}": "ms.TIBIAL_FRACTION", f"{ms.TIBIAL_FRACTION:g}": "ms.TIBIAL_FRACTION",
+           f"{1e3 * tl.IMPACT_PHASE:.0f}": "tl.IMPACT_PHASE", f"{tl.IMPACT_PHASE:g}": "tl.IMPACT_PHASE",
+           f"{100 * tl.SEC_DESIGN_STRAIN:g}": "tl.SEC_DESIGN_STRAIN",
+           f"{1 + tl.SEC_DESIGN_STRAIN:g}": "tl.SEC_DESIGN_STRAIN"}
+    for seg, frac in wb.MH09_WOBBLING_FRACTIONS.items():
+        lib[f"{100 * frac:.0f}"] = f"wb.MH09_WOBBLING_FRACTIONS[{seg!r}]"
+        if frac != 0.5:             # 0.5 is also the example W and the fallback FT, not only the HAT's share
+            lib[f"{frac:g}"] = f"wb.MH09_WOBBLING_FRACTIONS[{seg!r}]"
+    for seg, dirs in wb.MH09_VIBRATION.items():
+        for d, pair in dirs.items():
+            for v in pair:
+                lib[f"{v:g}"] = f"wb.MH09_VIBRATION[{seg!r}][{d!r}]"
+    for s in tl.SUBJECTS:
+        for k in ("mass", "speed", "stature"):
+            lib[f"{getattr(s, k):g}"] = f"tl.SUBJECTS ({s.label}'s {k})"
+    for text, where in lib.items():
+        out.setdefault(text, where)
+    return out
+
+
+def typed_in_text(text: str, numbers: dict[str, str]) -> list[str]:
+    """The paper's numbers typed in one Markdown text (a one-digit number counts only before a %)."""
+    t = _OPTION.sub(" ", _CODE.sub(" ", _ROLE.sub(" ", text)))
+    hits = []
+    for m in _NUMBER.finditer(t):
+        n = m.group()
+        if n not in numbers:
+            continue
+        if len(n) == 1 and not re.match(r"\s*%", t[m.end():]):
+            continue                # "Table 4", "(4 + 8 FT)": not the design strain of 4 %
+        hits.append(f"{n} ({numbers[n]}) in ...{t[max(0, m.start() - 40):m.end() + 10]!r}...")
+    return hits
+
+
+def _code_values(numbers: dict[str, str]) -> dict[float, str]:
+    out = {}
+    for text, where in numbers.items():
+        v = float(text)
+        if v == 1.0 or re.fullmatch(r"\d", text):
+            continue                # 1 (also the printed 1.000) and one-digit integers: every code has them
+        out.setdefault(v, where)
+    for cond, slope in tl.heel_slopes().items():
+        out.setdefault(slope, f"target mh09.shoe.slopes ({cond}, N/m)")
+    return out
+
+
+def typed_in_code(code: str, numbers: dict[str, str]) -> list[str]:
+    """Float literals of one code cell equal to one of the paper's numbers."""
+    values = _code_values(numbers)
+    hits = []
+    try:
+        tokens = list(tokenize.generate_tokens(io.StringIO(code).readline))
+    except (tokenize.TokenError, IndentationError, SyntaxError):
+        return [f"cannot tokenise: {code[:60]!r}"]
+    for tok in tokens:
+        if tok.type != tokenize.NUMBER or not re.search(r"[.eE]", tok.string) or "j" in tok.string.lower():
+            continue
+        v = float(tok.string)
+        if v in values and tok.line.split("#")[0].strip() not in ALLOWED_CODE:
+            hits.append(f"{tok.string} ({values[v]}) in {tok.line.strip()!r}")
+    return hits
+
+
+def _texts(cell) -> list[str]:
+    out = ["".join(cell["source"])] if cell["cell_type"] == "markdown" else []
+    opts = cell.get("metadata", {}).get("mystnb", {})
+    out += [opts[k][f] for k, f in (("figure", "caption"), ("image", "alt")) if f in opts.get(k, {})]
+    return out
+
+
+@pytest.fixture(scope="module")
+def numbers():
+    return paper_numbers()
+
+
+@pytest.fixture(scope="module")
+def cells():
+    return json.loads(NOTEBOOK.read_text(encoding="utf-8"))["cells"]
+
+
+def test_the_sources_hold_the_numbers_looked_for(numbers):
+    # the list is read from the sources, and holds the inputs the chapter once typed
+    for text in ("92.08", "0.0258", "16", "34", "46", "58.2", "77.1", "40", "214", "1.000"):
+        assert text in numbers, text
+    assert numbers[f"{mu.SEC_K:g}"] == "mu.SEC_K"
+    assert numbers["214"] == "target mh09.shoe.slopes"
+
+
+def test_no_number_of_the_paper_typed_in_the_markdown(cells, numbers):
+    hits = [f"cell {i}: {h}" for i, c in enumerate(cells) for text in _texts(c)
+            for h in typed_in_text(text, numbers)]
+    assert not hits, "typed instead of glued:\n" + "\n".join(hits)
+
+
+def test_no_number_of_the_paper_typed_in_the_code(cells, numbers):
+    hits = [f"cell {i}: {h}" for i, c in enumerate(cells) if c["cell_type"] == "code"
+            for h in typed_in_code("".join(c["source"]), numbers)]
+    assert not hits, "typed instead of read:\n" + "\n".join(hits)
+
+
+#: The study module's declarations of the paper's inputs: the one place each is typed.
+DECLARATIONS = ("SUBJECTS = (", "SEC_DESIGN_STRAIN = ", "IMPACT_PHASE = ")
+
+
+def test_the_study_types_the_inputs_once(numbers):
+    code = Path(tl.__file__).read_text(encoding="utf-8")
+    hits = [h for h in typed_in_code(code, numbers)
+            if not h.split(" in ", 1)[1].strip("'\"").startswith(DECLARATIONS)]
+    assert not hits, "typed outside the declarations:\n" + "\n".join(hits)
+    # each declaration is there once
+    for d in DECLARATIONS:
+        assert len(re.findall(rf"^{re.escape(d)}", code, re.M)) == 1, d
+
+
+def test_the_scan_finds_what_the_chapter_once_typed(numbers):
+    # the statements and code as they were before they read their values: every number is found
+    ex4 = "for the thigh along the segment ($f_{DN}$ = 16 Hz, σ = 34 s⁻¹) from"
+    assert [h.split()[0] for h in typed_in_text(ex4, numbers)] == ["16", "34"]
+    ex1 = "put $F_o$ at exactly 4 % strain\nwith $K$ = 92.08, `ck_exact` [-]"
+    assert [h.split()[0] for h in typed_in_text(ex1, numbers)] == ["4", "92.08"]
+    assert typed_in_text("a woman of 58.2 kg", numbers)
+    assert typed_in_text("the first 40 ms of stance", numbers)
+    assert not typed_in_text("Table 4 and ({glue:text}`tl.phase` ms, `tl.IMPACT_PHASE`) and $b_R = a_R (4 + 8 FT)$",
+                             numbers)
+    code = ("f_dn, sigma = 16.0, 34.0\nm_calf = 0.46 * frac * 58.2\nGRID = [50.0, 75.0, 214.0]\n"
+            "l_mt = l_opt + 1.04 * l_slack\nw = r.t <= 0.04\n")
+    found = [h.split()[0] for h in typed_in_code(code, numbers)]
+    assert found == ["16.0", "34.0", "0.46", "58.2", "50.0", "214.0", "1.04", "0.04"]
+    assert not typed_in_code("fig, ax = plt.subplots(figsize=(7.5, 4.0))\nx = 1e3 * t\nft = 0.5\n", numbers)
+    assert not typed_in_code("V_AXIS = np.linspace(-12.0, 6.0, 181)\n", numbers)
+
+
+def test_the_inputs_are_those_of_the_paper_text():
+    # the study's record of the paper against the words of Methods 2.1/2.3, Appendix B.5 and 2.6
+    male, female = tl.SUBJECTS
+    assert (male.label, male.mass, male.stature, male.speed) == ("male", 77.1, 1.84, 4.5)
+    assert (female.label, female.mass, female.stature, female.speed) == ("female", 58.2, 1.66, 3.1)
+    assert tl.SEC_DESIGN_STRAIN == 0.04 and tl.IMPACT_PHASE == 0.040
+    assert tl.WINDOWS == (0.030, 0.040, 0.050)
+    assert "first 40 ms" in tl.SURROGATE_TEST and "30 and 50 ms" in tl.SURROGATE_TEST
+    # the design strain is what K and C_K were chosen for: F_o there to the target's printed precision
+    assert tl.sec_force_at_four_percent() == pytest.approx(scorecard.published(tl.SEC_ID), abs=5e-4)
