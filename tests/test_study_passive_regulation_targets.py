@@ -27,7 +27,8 @@ ROOT = Path(__file__).resolve().parents[1]
 FILES = (ROOT / "src/runimpact/studies/passive_regulation.py", ROOT / "book/passive-regulation.ipynb")
 FORCES = "1000/801/781/1770/4401/1606/2831/631/1271/2001/2002/1016"
 OTHER = {"wright98.window": "40", "wright98.sole.strip_width": "0.02", "wright98.pendulum.area": "40.5",
-         "wright98.table1.max_force": FORCES}
+         "wright98.table1.max_force": FORCES, "wright98.cost.intervals": "30", "wright98.subjects": "7",
+         "wright98.model.height": "170"}
 #: Printed values distinctive enough to search for as literals (the window as the module's seconds too).
 DISTINCT = ("wright98.pendulum.area", "wright98.table1.max_force")
 
@@ -63,8 +64,11 @@ def test_setup_is_the_published_one():
                          "tibialis_anterior": ("extensor digitorum", forces["extensor digitorum"])}
     # the library's own copy of the pendulum (runimpact.contact) must not drift from the table
     assert ct.WRIGHT_PENDULUM["area"] == pytest.approx(pr.PENDULUM_AREA, rel=1e-15)
+    assert pr.N_INTERVALS == scorecard.published("wright98.cost.intervals")
+    assert pr.N_TOUCHDOWNS == scorecard.published("wright98.subjects")
+    assert sum(pr.SOLE_ROWS) == scorecard.published("wright98.sole.n_elements")
     out = pr.setup_values()
-    assert set(out) == {pr.SETUP_IDS[k] for k in ("window", "strip_width", "max_force")}
+    assert set(out) == set(pr.SETUP_IDS.values()) - {pr.SETUP_IDS["pendulum_area"]}
     assert all(o.status == "not-yet" and "not a result" in o.note for o in out.values())
 
 
@@ -76,10 +80,13 @@ def test_module_constants_follow_the_table(tmp_path):
             "import runimpact.studies.passive_regulation as pr\n"
             "sole = pr.sole_layout(0.25)\n"
             "print(json.dumps([pr.WINDOW, pr.STRIP_WIDTH, pr.PENDULUM_AREA, pr.WRIGHT_FORCES, pr.LUMPED,\n"
-            "                  sole.strip, float(sole.factors[0])]))\n")
+            "                  sole.strip, float(sole.factors[0]), pr.N_INTERVALS, pr.N_TOUCHDOWNS,\n"
+            "                  pr.LOADING_RATE_READINGS['loading_rate']]))\n")
     out = subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True,
                          check=True, cwd=tmp_path)
-    window, w, area, forces, lumped, strip, f0 = json.loads(out.stdout.strip().splitlines()[-1])
+    window, w, area, forces, lumped, strip, f0, intervals, n, reading = json.loads(
+        out.stdout.strip().splitlines()[-1])
+    assert (intervals, n) == (30, 7) and "first 40 ms" in reading
     assert (window, w, strip) == (0.04, 0.02, 0.02)
     assert area == pytest.approx(40.5e-4, rel=1e-15)
     assert forces["glutei"] == 1000.0 and forces["vasti"] == 4401.0 and forces["tibialis_anterior"] == 2001.0
@@ -99,3 +106,13 @@ def test_published_setup_is_not_typed_again(path):
         hits = [m.start() for m in literal(n).finditer(text)]
         assert not hits, (f"{path.name} types the published {n} again (at {hits[:3]}); read it with "
                           "scorecard.published or the module's constants, glue it with glue_targets")
+
+
+def test_a_sole_that_does_not_add_up_to_the_papers_elements_is_refused(tmp_path):
+    table = other_table(tmp_path, {"wright98.sole.n_elements": "70"})
+    code = ("import sys, pathlib\n"
+            "import runimpact.book.scorecard as s\n"
+            "s.PROJECT_TARGETS = pathlib.Path(sys.argv[1])\n"
+            "import runimpact.studies.passive_regulation\n")
+    out = subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode != 0 and "SOLE_ROWS has 66 squares, Wright's sole 70 elements" in out.stderr

@@ -91,6 +91,20 @@ def test_module_constants_follow_the_table(tmp_path):
     assert area == pytest.approx(40.5e-4, rel=1e-15)
 
 
+def _table2_literals() -> list[str]:
+    """Wright's Table 2 damping coefficients and Liu & Nigg's hard-shoe d as they would be typed."""
+    out = [f"{abs(sh.shoe(f'wright-{k}').values['c']):.0f}" for k in ("hard", "soft")]
+    return out + [f"{sh.shoe('ln-hard').values['d']:g}"]
+
+
+def test_table2_values_are_glued_not_typed():
+    """The chapter quotes Table 2 from the library's shoes (the one copy in code), never typed."""
+    text = FILES[1].read_text(encoding="utf-8")
+    for n in _table2_literals():
+        assert not literal(n).search(text), f"shoes.ipynb types {n} of Table 2 again"
+    assert "{glue:text}`sh.w.hard.c`" in text and "{glue:text}`wright98.sole.n_elements`" in text
+
+
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
 def test_published_setup_is_not_typed_again(path):
     text = path.read_text(encoding="utf-8")

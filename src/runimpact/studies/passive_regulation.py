@@ -36,7 +36,8 @@ The reduction to the plane (stated choices)
   cannot tilt the foot sideways, so the squares of a row compress alike and
   act as one planar element at the row's centre with the sum of their area
   factors (eqn (2), :func:`runimpact.contact.wright_area_factor`, with
-  Wright's w and A_p read from the targets table, :data:`SETUP_IDS`).  Every square counts its own perimeter strip, so the 66 are
+  Wright's w and A_p read from the targets table, :data:`SETUP_IDS`).
+  Every square counts its own perimeter strip, so the 66 are
   about 2.5 times as stiff as one region of the sole's whole area
   (:func:`uniform_compression`; the ratio depends on the assumed layout,
   which the paper does not print).  The sole runs from heel to toe tip of
@@ -139,13 +140,15 @@ CLAIM_IDS = {"peak": "wright98.claim.peak_not_significant", "loading_rate": "wri
 SPLIT_ID = "wright98.split.peak"
 #: The chapter's runner (subject, speed [m/s], stance foot), passed explicitly to the study functions.
 RUNNER = {"subject": "RBDS008", "speed": 3.5, "side": "R"}
-#: Number of subject-specific initial conditions (Wright: nine subjects).
-N_TOUCHDOWNS = 9
 #: Target ids of Wright's set-up values that the study takes as inputs, read from the targets
 #: table (never typed here): the analysed window (2.6), the strip width w of eqn (2) (2.3), the
-#: pendulum's area A_p of eqn (2) (Fig. 2 caption) and Table 1's maximum forces.
+#: pendulum's area A_p of eqn (2) (Fig. 2 caption), Table 1's maximum forces, the number of sole
+#: elements (2.3), the sampled intervals of eqn (3) (2.5), the number of subjects (2.4) and the
+#: height and mass of the male the model represents (2.1; quoted, the model is scaled to the runner).
 SETUP_IDS = {"window": "wright98.window", "strip_width": "wright98.sole.strip_width",
-             "pendulum_area": "wright98.pendulum.area", "max_force": "wright98.table1.max_force"}
+             "pendulum_area": "wright98.pendulum.area", "max_force": "wright98.table1.max_force",
+             "n_elements": "wright98.sole.n_elements", "intervals": "wright98.cost.intervals",
+             "subjects": "wright98.subjects", "height": "wright98.model.height", "mass": "wright98.model.mass"}
 #: The muscles of Wright's Table 1, in its order (the order of ``SETUP_IDS["max_force"]``).
 TABLE1_MUSCLES = ("gluteus maximus", "iliopsoas", "rectus femoris", "hamstrings", "vasti", "gastrocnemius",
                   "soleus", "flexor digitorum", "tibialis posterior", "tibialis anterior",
@@ -161,12 +164,24 @@ def table1_forces() -> dict[str, float]:
     return dict(zip(TABLE1_MUSCLES, (float(v) for v in values)))
 
 
+def _count(key: str) -> int:
+    value = published(SETUP_IDS[key])
+    if not (isinstance(value, float) and value.is_integer() and value >= 1):
+        raise ValueError(f"target {SETUP_IDS[key]!r} must be a whole number >= 1, got {value!r}")
+    return int(value)
+
+
+#: Number of subject-specific initial conditions (Wright's number of subjects, 2.4).
+N_TOUCHDOWNS = _count("subjects")
 #: Simulated and analysed window after touchdown [s] (Wright, 2.6; the table prints ms).
 WINDOW = float(published(SETUP_IDS["window"])) / 1e3
-#: Sampled intervals of the cost I over the window (Wright eqn (3): 25).
-N_INTERVALS = 25
-#: Squares of Wright's 66-element sole per transverse row, heel to toe (a stated layout; not printed).
+#: Sampled intervals of the cost I over the window (Wright, eqn (3), 2.5).
+N_INTERVALS = _count("intervals")
+#: Squares of Wright's sole per transverse row, heel to toe (a stated layout; not printed); they
+#: add up to the paper's number of elements (2.3), checked below.
 SOLE_ROWS = (4, 4, 4, 5, 5, 4, 4, 5, 5, 5, 6, 6, 5, 4)
+if sum(SOLE_ROWS) != _count("n_elements"):
+    raise ValueError(f"SOLE_ROWS has {sum(SOLE_ROWS)} squares, Wright's sole {_count('n_elements')} elements")
 #: Width of the deformed strip around each region in eqn (2), w [m] (Wright, 2.3).
 STRIP_WIDTH = float(published(SETUP_IDS["strip_width"]))
 #: Contact area of the pendulum, A_p of eqn (2) [m^2] (Wright, Fig. 2 caption; the table prints cm^2).
@@ -200,12 +215,14 @@ ALPHA = 0.05
 #: The readings of Wright's loading rate (measure of :func:`impact_measures` -> where the paper names
 #: it).  Only the methods (2.6) say how the rate was computed; the claim is decided on that measure.
 LOADING_RATE_READINGS = {
-    "loading_rate": "mean rate over the first 35 ms (methods, 2.6: the paper's definition; decides the claim)",
+    "loading_rate": f"mean rate over the first {1e3 * WINDOW:g} ms (methods, 2.6: the paper's definition; decides "
+                    "the claim)",
     "rate_to_peak": "mean rate from touchdown to the impact peak (one reading of the results' 'initial rates')",
     "peak_loading_rate": "largest rate in the window (the abstract's 'peak rates of loading')",
 }
 #: The readings of the knee-flexion rate (the paper does not define it): measure -> description.
-KNEE_RATE_READINGS = {"knee_rate": "mean rate of knee flexion over the first 35 ms (decides the claim)",
+KNEE_RATE_READINGS = {"knee_rate": f"mean rate of knee flexion over the first {1e3 * WINDOW:g} ms (decides the "
+                                   "claim)",
                       "peak_knee_rate": "largest rate of knee flexion in the window"}
 #: The joints whose angles enter the cost (Wright's eight less the five out of the plane).
 COST_JOINTS = ("hip", "knee", "ankle")
@@ -952,7 +969,7 @@ def comparison(length: float | None = None) -> list:
     Parameters
     ----------
     length : float, optional
-        Sole length [m] (default: the model's foot for a 1.80 m male, Wright's model's stature).
+        Sole length [m] (default: the model's foot for the stature of Wright's model male).
 
     Returns
     -------
@@ -962,7 +979,8 @@ def comparison(length: float | None = None) -> list:
         three names of the loading rate.
     """
     from ..book.report import ComparisonRow
-    L = _ms.foot_geometry(1.80).length if length is None else float(length)
+    stature = float(published(SETUP_IDS["height"], si=True))          # Wright's model male [m]
+    L = _ms.foot_geometry(stature).length if length is None else float(length)
     sole = sole_layout(L)
     u = uniform_compression(sole, 0.005, 0.0)
     ap, w = PENDULUM_AREA, STRIP_WIDTH
@@ -970,9 +988,10 @@ def comparison(length: float | None = None) -> list:
     circle = (ap + 2 * w * math.sqrt(math.pi * ap)) / (ap + w * math.sqrt(math.pi * ap))
     return [
         ComparisonRow(
-            "Wright et al. sole", "eqn (2): each of the 66 regions with its own perimeter strip w",
+            "Wright et al. sole", f"eqn (2): each of the {_count('n_elements')} regions with its own perimeter strip w",
             f"f = (A + 4 w sqrt(A)) / (A_p + w sqrt(pi A_p)), w = {w:g} m",
-            f"66 squares of {1e3 * sole.side:.1f} mm: summed f = {sole.total_factor:.2f}, one region of the "
+            f"{sole.n_elements} squares of {1e3 * sole.side:.1f} mm: summed f = {sole.total_factor:.2f}, one region "
+            "of the "
             f"whole area f = {sole.total_factor / u['ratio']:.2f} (ratio {u['ratio']:.2f})",
             "not additive",
             "adjacent squares count their shared edges twice; the chapter follows the print (the sole is "
@@ -985,8 +1004,9 @@ def comparison(length: float | None = None) -> list:
             "inconsistent (factor 2)", "used as printed (runimpact.contact.wright_area_factor)"),
         ComparisonRow(
             "Wright et al. measures", "the loading rate: methods 2.6, abstract, results 3.2",
-            "'mean rates of loading over the first 35 ms'; 'peak rates of loading'; 'initial rates of loading'",
-            "the methods alone say how the rate was computed; three readings computed: mean over 35 ms "
+            f"'mean rates of loading over the first {1e3 * WINDOW:g} ms'; 'peak rates of loading'; 'initial rates "
+            "of loading'",
+            f"the methods alone say how the rate was computed; three readings computed: mean over {1e3 * WINDOW:g} ms "
             "(decides the claim), mean from touchdown to the peak, the largest rate",
             "named three ways, defined once",
             "the claim follows the methods' definition; the other two readings are shown beside it"),
@@ -994,27 +1014,41 @@ def comparison(length: float | None = None) -> list:
 
 
 # ========================================================================== scorecard
-@reproduces(SETUP_IDS["window"], SETUP_IDS["strip_width"], SETUP_IDS["max_force"], chapter=CHAPTER)
+_SETUP_ROWS = ("window", "strip_width", "max_force", "n_elements", "intervals", "subjects", "height", "mass")
+
+
+@reproduces(*(SETUP_IDS[k] for k in _SETUP_ROWS), chapter=CHAPTER)
 def setup_values() -> Mapping[str, Outcome]:
     """Wright's set-up values that the study takes as inputs: listed, not reproduced.
 
-    The window, the strip width w and Table 1's forces enter the model as
-    given (read from their rows), so nothing is computed that could differ
-    from them; each row is returned with status ``not-yet`` and a note that
-    says where the value is used.
+    The window, the strip width w, Table 1's forces, the counts of sole
+    elements, intervals and subjects enter the study as given (read from
+    their rows), and the model male's height and mass are quoted beside the
+    runner's, so nothing is computed that could differ from them; each row
+    is returned with status ``not-yet`` and a note that says where the
+    value is used.
     """
     where = {
         "window": (1e3 * WINDOW, "ms", "the simulated and analysed window after touchdown (peak, mean rates)"),
         "strip_width": (STRIP_WIDTH, "m", "the strip width of the area factor f of eqn (2) of every sole square"),
         "max_force": (None, "N", "the maximum isometric forces of the planar model's eight muscles (the toe "
                                  "muscles' added to the soleus and tibialis anterior; tibialis posterior and "
-                                 "peroneals left out)")}
+                                 "peroneals left out)"),
+        "n_elements": (sum(SOLE_ROWS), "elements",
+                       "the number of squares of the sole (the chapter's rows of squares add up to it)"),
+        "intervals": (N_INTERVALS, "intervals", "the sampled intervals of the fitted cost I, eqn (3)"),
+        "subjects": (N_TOUCHDOWNS, "initial conditions", "the number of touchdowns that stand in for the subjects"),
+        "height": (published(SETUP_IDS["height"]), "cm", "a reference only: the model is scaled to the runner's "
+                                                         "height (the chapter compares the two)"),
+        "mass": (published(SETUP_IDS["mass"]), "kg", "a reference only: the model is scaled to the runner's mass "
+                                                     "(the chapter compares the two)")}
     out = {}
+    assert set(where) == set(_SETUP_ROWS)
     for key, (value, unit, use) in where.items():
         shown = "" if value is None else f" ({value:g} {unit})"
         out[SETUP_IDS[key]] = Outcome(
             value if value is not None else list(_TABLE1.values()),
-            f"A set-up value of the paper, not a result: the planar model takes it as its input{shown}, read "
+            f"A set-up value of the paper, not a result: the study takes it as given{shown}, read "
             f"from this row, as {use}; nothing is computed that could be compared with it. The results of "
             "the study are the three claims and the split of the nine peaks.", status="not-yet")
     return out
