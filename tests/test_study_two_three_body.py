@@ -296,3 +296,22 @@ def test_shared_statements_read_the_errata_records():
         assert len(mine) == 1, key
         assert mine[0].verdict == er.verdict(rec) and mine[0].reproduced == rec.as_dict()["derived"]
     assert "implausible" not in {r.verdict for r in rows}
+
+
+def test_table2_statements_are_the_printed_arithmetic():
+    """The section 2.2.2 targets, recomputed by hand from Table 2 as printed."""
+    from runimpact.book import scorecard
+
+    out = tt.table2_statements()
+    assert set(out) == {i for ids in tt.TABLE2_IDS.values() for i in ids} | {tt.ZETA2_ID}
+    assert out["review.ozguven.mass_ratio"].value == pytest.approx(12.05 / 63.45)
+    assert out["review.ozguven.mean_mass"].value == pytest.approx(75.5)
+    assert out[tt.ZETA2_ID].value == pytest.approx(840 / (2 * math.sqrt(11220 * 63.45)))
+    assert out["review.derrick.lower_share"].value == pytest.approx(100 * 15 / 76)
+    assert out["review.kim.total_mass"].value == pytest.approx(1.12 + 3.26 + 50.62)
+    assert all(o.rtol == 0.0 for o in out.values())
+    # the stated values come from the targets table, as mass_ratio_check reads them
+    stated = {r["statement"]: r["stated"] for r in tt.mass_ratio_check()}
+    assert stated["m1/m2 = 0.19"] == scorecard.published("review.ozguven.mass_ratio")
+    assert tt.eq10_check()["uncoupled"] == pytest.approx(
+        2 * scorecard.published(tt.ZETA2_ID) * math.sqrt(11220 * 63.45))

@@ -122,6 +122,9 @@ __all__ = [
     "Reading",
     "mizrahi_readings",
     "mass_ratio_check",
+    "TABLE2_IDS",
+    "ZETA2_ID",
+    "table2_statements",
     "damping_from_ratio",
     "modal_frequencies",
     "eq10_check",
@@ -445,13 +448,22 @@ def mizrahi_readings(subject: str = "A", *, t_end: float = T_END, dt: float = DT
     return out
 
 
+#: Targets of the review's section 2.2.2 on Table 2 (project targets file), by model.
+TABLE2_IDS = {"ozguven-berme": ("review.ozguven.mass_ratio", "review.ozguven.mean_mass"),
+              "derrick": ("review.derrick.lower_share", "review.derrick.body_mass"),
+              "kim": ("review.kim.total_mass",)}
+#: Target of the damping ratio of Özgüven & Berme's second mode (eq 10).
+ZETA2_ID = "review.ozguven.zeta2"
+
+
 def mass_ratio_check() -> list[dict]:
     """The review's stated mass ratios and totals against its Table 2.
 
     Section 2.2.2 states: Mizrahi & Susak a 1:6 lower:upper ratio;
     Ozguven & Berme a ratio 0.19 of m1 to m2 and an average mass of
     75.5 kg; Derrick et al. a lower mass of 20 % of 76 kg; Kim et al. a total
-    of about 55 kg.
+    of about 55 kg.  All but the 1:6 are read from the targets table
+    (:data:`TABLE2_IDS`).
 
     Returns
     -------
@@ -469,22 +481,71 @@ def mass_ratio_check() -> list[dict]:
                          stated=1 / 6, printed=ratio, agrees=abs(ratio * 6 - 1) < 0.05,
                          note=f"m1/m2 = {p['m1']:g}/{p['m2']:g} on the ground element; swapped, "
                               f"m2/m1 = {p['m2'] / p['m1']:.3f} = 1/{p['m1'] / p['m2']:.1f}"))
+    pub = {i: float(scorecard.published(i)) for ids in TABLE2_IDS.values() for i in ids}
+    ratio, mean = (pub[i] for i in TABLE2_IDS["ozguven-berme"])
     p = catalogue_model("ozguven-berme").params
-    rows.append(dict(model="ozguven-berme", statement="m1/m2 = 0.19", stated=0.19,
-                     printed=p["m1"] / p["m2"], agrees=abs(p["m1"] / p["m2"] / 0.19 - 1) < 0.02,
+    rows.append(dict(model="ozguven-berme", statement=f"m1/m2 = {ratio:g}", stated=ratio,
+                     printed=p["m1"] / p["m2"], agrees=abs(p["m1"] / p["m2"] / ratio - 1) < 0.02,
                      note="m1 is the lower body (on the ground element)"))
-    rows.append(dict(model="ozguven-berme", statement="average mass 75.5 kg", stated=75.5,
-                     printed=p["m1"] + p["m2"], agrees=abs(p["m1"] + p["m2"] - 75.5) < 0.02 * 75.5,
+    rows.append(dict(model="ozguven-berme", statement=f"average mass {mean:g} kg", stated=mean,
+                     printed=p["m1"] + p["m2"], agrees=abs(p["m1"] + p["m2"] - mean) < 0.02 * mean,
                      note="m1 + m2"))
+    share, body = (pub[i] for i in TABLE2_IDS["derrick"])
     p = catalogue_model("derrick").params
-    rows.append(dict(model="derrick", statement="m1 = 20 % of 76 kg", stated=0.2 * 76.0,
-                     printed=p["m1"], agrees=abs(p["m1"] / (0.2 * 76.0) - 1) < 0.02,
-                     note=f"m1 + m2 = {p['m1'] + p['m2']:g} kg; m1 printed rounded to 15 kg"))
+    rows.append(dict(model="derrick", statement=f"m1 = {share:g} % of {body:g} kg", stated=share / 100 * body,
+                     printed=p["m1"], agrees=abs(p["m1"] / (share / 100 * body) - 1) < 0.02,
+                     note=f"m1 + m2 = {p['m1'] + p['m2']:g} kg; m1 printed rounded to {p['m1']:g} kg"))
+    (total_pub,) = (pub[i] for i in TABLE2_IDS["kim"])
     p = catalogue_model("kim").params
     total = p["m1"] + p["m2"] + p["m3"]
-    rows.append(dict(model="kim", statement="total mass about 55 kg", stated=55.0, printed=total,
-                     agrees=abs(total / 55.0 - 1) < 0.05, note="m1 + m2 + m3"))
+    rows.append(dict(model="kim", statement=f"total mass about {total_pub:g} kg", stated=total_pub,
+                     printed=total, agrees=abs(total / total_pub - 1) < 0.05, note="m1 + m2 + m3"))
     return rows
+
+
+@scorecard.reproduces(*TABLE2_IDS["ozguven-berme"], ZETA2_ID, *TABLE2_IDS["derrick"],
+                      *TABLE2_IDS["kim"], chapter="two-three-body")
+def table2_statements() -> dict:
+    """The review's section 2.2.2 statements recomputed from its Table 2 (the catalogue's values).
+
+    Printed arithmetic, so the tolerance is the printed precision alone
+    (``rtol = 0``): Özgüven & Berme's m1/m2 [-] and m1 + m2 [kg], the damping
+    ratio that eq (10) with the uncoupled frequency sqrt(k2/m2) gives for the
+    printed c2, c2 / (2 sqrt(k2 m2)) [-] (:func:`eq10_check`); Derrick et
+    al.'s 100 m1/(m1 + m2) [%] and m1 + m2 [kg]; Kim et al.'s m1 + m2 + m3
+    [kg].  Mizrahi & Susak's 1:6 is an erratum of the review's text
+    (:func:`runimpact.book.errata.errata`), not a number of the table.
+
+    Returns
+    -------
+    dict of str to runimpact.book.scorecard.Outcome
+    """
+    Outcome = scorecard.Outcome
+    po = catalogue_model("ozguven-berme").params
+    pd = catalogue_model("derrick").params
+    pk = catalogue_model("kim").params
+    zeta2 = po["c2"] / (2.0 * math.sqrt(po["k2"] * po["m2"]))
+    ratio_id, mean_id = TABLE2_IDS["ozguven-berme"]
+    share_id, body_id = TABLE2_IDS["derrick"]
+    (kim_id,) = TABLE2_IDS["kim"]
+    return {
+        ratio_id: Outcome(po["m1"] / po["m2"], f"Table 2: m1/m2 = {po['m1']:g}/{po['m2']:g}, m1 the "
+                          "lower body on the ground spring; printed precision.", rtol=0.0),
+        mean_id: Outcome(po["m1"] + po["m2"], f"Table 2: m1 + m2 = {po['m1']:g} + {po['m2']:g} kg; "
+                         "printed precision.", rtol=0.0),
+        ZETA2_ID: Outcome(zeta2, f"Eq (10) c2 = 2 ζ2 k2/ω2 solved for ζ2 with Table 2's c2 = "
+                          f"{po['c2'] / 1e3:g} kN s/m, k2 = {po['k2'] / 1e3:g} kN/m, m2 = {po['m2']:g} kg "
+                          "and the uncoupled ω2 = √(k2/m2); a coupled mode of the two-body model "
+                          "would give another ratio (the chapter's eq 10 table); printed precision.",
+                          rtol=0.0),
+        share_id: Outcome(100.0 * pd["m1"] / (pd["m1"] + pd["m2"]),
+                          f"Table 2: 100 m1/(m1 + m2) with m1 = {pd['m1']:g}, m2 = {pd['m2']:g} kg; "
+                          "printed precision.", rtol=0.0),
+        body_id: Outcome(pd["m1"] + pd["m2"], f"Table 2: m1 + m2 = {pd['m1']:g} + {pd['m2']:g} kg; "
+                         "printed precision.", rtol=0.0),
+        kim_id: Outcome(pk["m1"] + pk["m2"] + pk["m3"], f"Table 2: m1 + m2 + m3 = {pk['m1']:g} + "
+                        f"{pk['m2']:g} + {pk['m3']:g} kg ('about'); printed precision.", rtol=0.0),
+    }
 
 
 # ---------------------------------------------------------------------------
@@ -548,13 +609,14 @@ def modal_frequencies(m: MSDModel) -> np.ndarray:
     return 2.0 * math.pi * np.asarray(linear.modes(m).frequencies, dtype=float)
 
 
-def eq10_check(zeta2: float = 0.5) -> dict:
+def eq10_check(zeta2: float | None = None) -> dict:
     """Which frequency in eq 10 gives Ozguven & Berme's printed c2 = 0.84 kN s/m.
 
     Parameters
     ----------
     zeta2 : float, optional
-        Damping ratio of the second mode [-]; the review's 0.5.
+        Damping ratio of the second mode [-]; default the review's
+        (target ``review.ozguven.zeta2``, read from the targets table).
 
     Returns
     -------
@@ -564,6 +626,8 @@ def eq10_check(zeta2: float = 0.5) -> dict:
         frequency of the coupled model [N s/m]; ``omegas``: those
         frequencies [rad/s]; ``omega_uncoupled`` [rad/s].
     """
+    if zeta2 is None:
+        zeta2 = float(scorecard.published(ZETA2_ID))
     m = catalogue_model("ozguven-berme", c1=0.0)
     p = m.params
     w = modal_frequencies(m)
@@ -1232,7 +1296,8 @@ def comparison(*, t_end: float = T_END, dt: float = DT) -> list:
         if c["model"] == "ozguven-berme" and c["statement"].startswith("m1/m2"):
             rows.append(shared("ozguven-berme.body-labels"))
     chk = eq10_check()
-    rows.append(ComparisonRow(_TITLES["ozguven-berme"], "review eq 10: c2 with ζ = 0.5",
+    rows.append(ComparisonRow(_TITLES["ozguven-berme"],
+                              f"review eq 10: c2 with ζ = {float(scorecard.published(ZETA2_ID)):g}",
                               f"{chk['printed'] / 1e3:.2f} kN s/m",
                               f"{chk['uncoupled'] / 1e3:.3f} kN s/m",
                               "reproduced" if round(chk["uncoupled"] / 1e3, 2) == chk["printed"] / 1e3
