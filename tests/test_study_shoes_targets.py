@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 FILES = (ROOT / "src/runimpact/studies/shoes.py", ROOT / "book/shoes.ipynb")
 #: Another value for each set-up row (none of them the published one).
 OTHER = {"wright98.pendulum.mass": "12.5", "wright98.pendulum.velocity": "1.25",
-         "wright98.pendulum.area": "40.5"}
+         "wright98.pendulum.area": "40.5", "wright98.shoe.hardness": "70/35"}
 
 
 def other_table(tmp_path: Path, changes: dict[str, str]) -> Path:
@@ -83,10 +83,12 @@ def test_module_constants_follow_the_table(tmp_path):
             "import runimpact.book.scorecard as s\n"
             "s.PROJECT_TARGETS = pathlib.Path(sys.argv[1])\n"
             "import runimpact.studies.shoes as sh\n"
-            "print(json.dumps([sh.PENDULUM_MASS, sh.PENDULUM_VELOCITY, sh.PENDULUM_AREA, sh.HEEL_TEST]))\n")
+            "print(json.dumps([sh.PENDULUM_MASS, sh.PENDULUM_VELOCITY, sh.PENDULUM_AREA, sh.HEEL_TEST,\n"
+            "                  sh.shoe('wright-hard').label, sh.shoe('wright-soft').label]))\n")
     out = subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True,
                          check=True, cwd=tmp_path)
-    mass, velocity, area, heel = json.loads(out.stdout.strip().splitlines()[-1])
+    mass, velocity, area, heel, hard, soft = json.loads(out.stdout.strip().splitlines()[-1])
+    assert (hard, soft) == ("Wright hard (EVA 70 Asker C)", "Wright soft (EVA 35 Asker C)")
     assert (mass, velocity, heel) == (12.5, 1.25, {"mass": 12.5, "velocity": 1.25})
     assert area == pytest.approx(40.5e-4, rel=1e-15)
 
@@ -102,6 +104,9 @@ def test_table2_values_are_glued_not_typed():
     text = FILES[1].read_text(encoding="utf-8")
     for n in _table2_literals():
         assert not literal(n).search(text), f"shoes.ipynb types {n} of Table 2 again"
+    for path in FILES:
+        for n in scorecard.published(sh.HARDNESS_ID):
+            assert not re.search(rf"EVA\s+{n:g}\s+Asker", path.read_text(encoding="utf-8")), (path.name, n)
     assert "{glue:text}`sh.w.hard.c`" in text and "{glue:text}`wright98.sole.n_elements`" in text
 
 

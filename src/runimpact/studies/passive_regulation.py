@@ -186,7 +186,7 @@ if sum(SOLE_ROWS) != _count("n_elements"):
 STRIP_WIDTH = float(published(SETUP_IDS["strip_width"]))
 #: Contact area of the pendulum, A_p of eqn (2) [m^2] (Wright, Fig. 2 caption; the table prints cm^2).
 PENDULUM_AREA = float(published(SETUP_IDS["pendulum_area"])) / 1e4
-#: The two shoes of Table 2 (EVA 65 and 40 Asker C).
+#: The two shoes of Table 2 (a hard and a soft EVA midsole, Wright 2.3).
 SHOES = ("hard", "soft")
 _TABLE1 = table1_forces()
 #: Wright's Table 1 maximum forces [N] of the planar model's eight muscles (read by

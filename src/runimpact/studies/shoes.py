@@ -109,7 +109,7 @@ from ..book.scorecard import Outcome, reproduces
 from ..simulate import simulate, sweep
 
 __all__ = [
-    "PENDULUM_IDS", "STRIP_WIDTH_ID", "pendulum_setup", "PENDULUM_MASS", "PENDULUM_VELOCITY",
+    "PENDULUM_IDS", "STRIP_WIDTH_ID", "HARDNESS_ID", "pendulum_setup", "PENDULUM_MASS", "PENDULUM_VELOCITY",
     "PENDULUM_AREA", "Shoe", "SHOES", "shoe",
     "pendulum_model", "PendulumTest", "pendulum_test", "pendulum_tests", "impact_slopes",
     "SLOPE_DEFINITIONS", "LAW_FITS", "LawFit", "fit_law", "multistart_fits", "profile_fits",
@@ -210,8 +210,13 @@ class Shoe:
         return self.law.force(x, v, **self.values)
 
 
+#: Target id of the midsole hardness [Asker C] of the hard / soft shoe (Wright et al. 1998, 2.3).
+HARDNESS_ID = "wright98.shoe.hardness"
+
+
 def _wright(name: str) -> Shoe:
-    hardness = {"hard": "EVA 65 Asker C", "soft": "EVA 40 Asker C"}[name]
+    hard, soft = scorecard.published(HARDNESS_ID)
+    hardness = f"EVA {hard if name == 'hard' else soft:g} Asker C"
     return Shoe(f"wright-{name}", f"Wright {name} ({hardness})", WrightContact(),
                 WrightContact.shoe(name, f=1.0),
                 "Wright et al. 1998 Table 2; f = 1: the parameters describe the pendulum test itself",
@@ -1232,7 +1237,7 @@ def loading_rate_vs_interval(s, intervals: Sequence[float] = (1e-3, 3e-4, 1e-4, 
 # ---------------------------------------------------------------------------
 
 
-@reproduces("wright98.pendulum.setup", *PENDULUM_IDS.values(), chapter="shoes")
+@reproduces("wright98.pendulum.setup", *PENDULUM_IDS.values(), HARDNESS_ID, chapter="shoes")
 def pendulum_setup_check() -> Mapping[str, Outcome]:
     """The pendulum impact test of Wright et al. (1998, Fig. 2) with the Table 2 shoes.
 
@@ -1250,15 +1255,16 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
     digitised.
 
     The three set-up values (:data:`PENDULUM_IDS`) are the simulated test's
-    inputs, not results: their rows are listed with status ``not-yet`` and
-    a note that says so (nothing is computed that could differ from them).
+    inputs, not results, and the shoes' hardness (:data:`HARDNESS_ID`) names
+    them: their rows are listed with status ``not-yet`` and a note that says
+    so (nothing is computed that could differ from them).
 
     Returns
     -------
     dict
         ``{"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}``
         and, for each id of :data:`PENDULUM_IDS`, ``Outcome(value used, note,
-        status="not-yet")``.
+        status="not-yet")``, and ``HARDNESS_ID`` likewise.
     """
     tests = {k: pendulum_test(f"wright-{k}") for k in ("hard", "soft")}
     ln = {k: pendulum_test(f"ln-{k}") for k in ("hard", "soft")}
@@ -1304,6 +1310,10 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
                               "that could be compared with it. What the test produces, the force-deformation "
                               "curves of the two shoes, waits for the curves of Fig. 2 to be digitised.",
                            status="not-yet")
+    out[HARDNESS_ID] = Outcome(list(scorecard.published(HARDNESS_ID)), (
+        "The hardness of the two shoes, not a result: it names the shoes whose Table 2 parameters are "
+        "simulated (their labels read it from this row); nothing is computed that could be compared with it."),
+        status="not-yet")
     return out
 
 
