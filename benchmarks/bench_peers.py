@@ -278,7 +278,8 @@ def main(argv=None):
         shared = [k for k in lib_measures if k in base_measures]
         same = all(np.array_equal(lib_measures[k], base_measures[k], equal_nan=True)
                    for k in shared)
-        base_diff = max(relative_difference(lib_measures[k], base_measures[k]) for k in shared)
+        base_diff = max((relative_difference(lib_measures[k], base_measures[k]) for k in shared),
+                        default=1.0)
         base_ok = base_diff <= SAME_TOL and set(base_measures) <= set(lib_measures)
         base_rows = [
             ("baseline: the library in", args.baseline_label or str(args.baseline_src)),
@@ -324,7 +325,8 @@ def main(argv=None):
         (f"solve_ivp RK45: {len(idx)} runs, scaled to {n}",
          f"{ivp_scaled:.1f} s ({ivp_wall:.2f} s for {len(idx)}; {ivp_wall / len(idx) * 1e3:.1f} ms "
          f"per run)"),
-        ("ratio solve_ivp / library (wall)", f"{ivp_scaled / lib_wall:.0f}x"),
+        (f"ratio solve_ivp / library (wall, library on {threads} threads)",
+         f"{ivp_scaled / lib_wall:.0f}x"),
         ("ratio solve_ivp / library (CPU per run)",
          f"{(ivp_cpu / len(idx)) / (lib_cpu / n):.0f}x"),
         ("largest impact-peak difference, solve_ivp vs library", f"{ivp_diff:.1e} (relative)"),
@@ -340,9 +342,9 @@ def main(argv=None):
         t0 = time.perf_counter()
         run(*[v[:CHUNK] for v in k])
         dfx_compile = time.perf_counter() - t0
-        dfx_wall, dfx_cpu, G = timed(lambda: run(*k), 1)
+        dfx_wall, dfx_cpu, G = timed(lambda: run(*k), args.repeat)
         cores = os.cpu_count() or 1
-        dfx2_wall, dfx2_cpu, G2 = timed(lambda: run(*k, workers=cores), 1)
+        dfx2_wall, dfx2_cpu, G2 = timed(lambda: run(*k, workers=cores), args.repeat)
         assert np.array_equal(G, G2)
         best_wall = min(dfx_wall, dfx2_wall)
         best_cpu = min(dfx_cpu, dfx2_cpu)
@@ -355,10 +357,10 @@ def main(argv=None):
             ("diffrax", f"jax {jax_v}, diffrax {dfx_v}, Dopri5 + PIDController, jit(vmap) over "
                         f"chunks of {CHUNK}, float64, CPU"),
             ("diffrax: compilation + first chunk", f"{dfx_compile:.1f} s"),
-            (f"diffrax: {n} runs after compilation", f"{dfx_wall:.2f} s wall "
+            (f"diffrax: {n} runs after compilation, min of {args.repeat}", f"{dfx_wall:.2f} s wall "
              f"({dfx_wall / n * 1e6:.0f} us per run), {dfx_cpu:.2f} s CPU "
              f"(XLA's own threads: {dfx_cpu / dfx_wall:.1f} cores busy)"),
-            (f"diffrax: the same, {cores} chunks at a time on {cores} threads",
+            (f"diffrax: the same, {cores} chunks at a time on {cores} threads, min of {args.repeat}",
              f"{dfx2_wall:.2f} s wall, {dfx2_cpu:.2f} s CPU (the same GRF curves)"),
             ("ratio diffrax / library (wall, diffrax's faster way)",
              f"{best_wall / lib_wall:.1f}x"),

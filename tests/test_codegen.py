@@ -657,7 +657,9 @@ def test_shared_log_power_is_the_power(b, d, how):
         elif exact or math.isinf(want):
             assert got == want, (x, b, d, got, want)
         else:
-            # exp(e log x): relative error about |e log x| times the unit roundoff
+            # exp(e log x): relative error about |e log x| times the unit roundoff (for
+            # normal results; no point here gives a subnormal one, which may differ by
+            # one unit of the subnormal spacing)
             tol = 8 * np.finfo(float).eps * (1.0 + max(abs(b), abs(d)) * abs(math.log(x)))
             assert got == pytest.approx(want, rel=tol, abs=0.0), (x, b, d, got, want)
 
@@ -771,3 +773,28 @@ def test_liu_nigg_generated_rhs_equals_hand_typed_reference(shoe):
         np.testing.assert_allclose(dy, f(0.0, y), rtol=1e-12, atol=1e-9, err_msg=f"y = {y}")
         assert grf == pytest.approx(ref.ln_ground_force_scalar(y[0], y[4], values),
                                     rel=1e-12, abs=1e-9), y
+
+
+def test_shared_log_decided_once_for_the_three_functions():
+    """A power shared in one function is shared in all three, so ``rhs``, ``grf``
+    and ``outputs`` compute the same force to the bit (the GRF that ``simulate``
+    reports is the force in the dynamics)."""
+    x, v = sm.symbols("x v", real=True)
+    k, b, c, d = sm.symbols("k b c d", real=True)
+    force = k * sm.Max(0, x) ** b                 # one exponent of max(0, x) in the dynamics
+    probe = c * sm.Max(0, x) ** d                 # another only in an output
+    system = System(q=[x], u=[v], qdd=[-force], outputs={"grf": force, "probe": probe},
+                    params=[k, b, c, d])
+    source = codegen.generate_source(system)
+    for name in ("rhs", "grf", "outputs"):
+        body = source.split(f"def {name}(")[1].split("\ndef ")[0]
+        assert "_powl(" in body and "_pow(" not in body, name
+    for functions in (compiled_functions(codegen.compile_system(system)), pure_python(source)):
+        rhs, grf, outputs = functions
+        p = np.array([2e5, 1.38, 1.0, 0.75])
+        for xv in np.linspace(1e-4, 0.02, 200):
+            y = np.array([xv, 0.0])
+            out, dy = np.empty(2), np.empty(2)
+            outputs(y, p, out)
+            rhs(0.0, y, p, dy)
+            assert grf(y, p) == out[0] == -dy[1], xv

@@ -97,7 +97,8 @@ def test_javascript_simulation_agrees_with_python():
         assert g["ok"], where
         # The same method: the same output grid and take-off.  The step
         # sequence is the same unless a libm difference of an ulp (JavaScript's
-        # Math.pow against C's pow, in a fractional power of a contact law)
+        # Math.pow against the Python side's exp(e log x), in a fractional
+        # power of a contact law)
         # tips an accept/reject decision; then the runs differ by the error
         # control's tolerance, far below 1e-6.
         same_steps += g["nfev"] == e["nfev"]

@@ -276,3 +276,34 @@ def test_sweep_on_a_dask_local_cluster_equals_the_local_sweep(ln_sweep):
         remote = ri.sweep(LN, few, 0.3, deceleration="m1", executor=client.get_executor(),
                           chunk_size=3, **SETTINGS)
     _same(here, remote)
+
+
+def test_curve_measures_equal_the_definitions_on_curves_with_plateaus():
+    """curve_measures' shortcuts (one pass for the maximum and minimum, the two stance
+    scans merged, the active-peak scan resumed after the impact peak) give the
+    definitions' numbers on curves with plateaus and ties."""
+    names = integrate.MEASURES
+    checked = flat_impact = 0
+    for t, f in _random_curves(300, seed=11):
+        n = f.size
+        fmax = float(np.max(f))
+        if not (fmax > 0 and np.min(f) >= -fmax):
+            continue
+        for rule in ("measured", "simulated"):
+            for thr in (20.0, min(20.0, 0.05 * fmax), float(np.median(f))):
+                out = np.empty(len(names))
+                integrate.curve_measures(t, f, n, np.empty(1), False, rule == "simulated",
+                                         0.02, 0.1, thr, out)
+                m = dict(zip(names, out))
+                i = _scipy_impact(t, f, rule)
+                a = _scipy_active(f, i)
+                assert m["active_peak"] == f[a] and m["active_time"] == t[a] - t[0]
+                if i > 0:
+                    assert m["impact_peak"] == f[i] and m["impact_time"] == t[i] - t[0]
+                    flat_impact += f[i + 1] == f[i]
+                else:
+                    assert np.isnan(m["impact_peak"])
+                assert m["stance_time"] == metrics.stance_time(t, f, thr)
+                assert m["max_grf"] == fmax
+                checked += 1
+    assert checked > 1000 and flat_impact > 0      # impact peaks on plateaus were seen

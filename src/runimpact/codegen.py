@@ -85,7 +85,7 @@ class _NumbaPrinter(PythonCodePrinter):
         return f"_pow({self._print(expr.base)}, {self._print(expr.exp)})"
 
     # Powers of one base with two or more parameter exponents (the contact
-    # laws' x^b and x^d) share the logarithm of the base (:func:`_shared_logs`):
+    # laws' x^b and x^d) share the logarithm of the base (:func:`_shared_powers`):
     # ``_powl(x, log x, e)`` is x for e = 1, exp(e log x) for a finite x > 0
     # (unless that overflows), and x ** e otherwise (zero, negative, NaN and
     # infinite bases, NaN exponents, overflow: exactly as ``**``).
@@ -209,15 +209,19 @@ class LogP(sm.Function):
     """``LogP(x)``: log x for x > 0, else 0 (printed as ``_logp``; only read by ``PowL``)."""
 
 
-def _shared_logs(exprs):
-    """``exprs`` with the parameter-exponent powers of a shared base as :class:`PowL`.
+def _shared_powers(exprs) -> dict:
+    """``{x**e: PowL(x, LogP(x), e)}`` for each base raised to two or more exponents.
 
     A base raised to two or more different non-numeric exponents across
-    ``exprs`` (Liu & Nigg's a x^b + c x^d v^e: x^b and x^d) is given one
-    logarithm, which common-subexpression elimination then computes once:
-    one ``log`` and two ``exp`` instead of two ``pow`` calls (about 40 %
-    less time).  exp(e log x) differs from ``x ** e`` by a few units in the
-    last place (relative error about |e log x| 1e-16); zero, negative,
+    ``exprs`` (all of a system's functions together: Liu & Nigg's
+    a x^b + c x^d v^e has x^b and x^d) is given one logarithm, which
+    common-subexpression elimination then computes once: one ``log`` and
+    two ``exp`` instead of two ``pow`` calls (about 40 % less time).
+    Deciding once per system keeps ``rhs``, ``grf`` and ``outputs``
+    computing each force the same way, to the bit.  exp(e log x) differs
+    from ``x ** e`` by a few units in the last place (relative error about
+    |e log x| 1e-16 for normal results; a subnormal result, below 2.2e-308,
+    may differ by one unit of the subnormal spacing); zero, negative,
     infinite and NaN bases, NaN exponents, e = 1 and results beyond
     exp(709) give exactly ``x ** e``'s result.  Bases with one exponent are
     left as they are.  (The mass-matrix printer, :class:`_MMPrinter`, does
@@ -229,15 +233,13 @@ def _shared_logs(exprs):
     by_base: dict = {}
     for pw in powers:
         by_base.setdefault(pw.base, set()).add(pw.exp)
-    shared = {pw: PowL(pw.base, LogP(pw.base), pw.exp) for pw in powers
-              if len(by_base[pw.base]) > 1}
-    if not shared:
-        return list(exprs)
-    return [sm.sympify(e).xreplace(shared) for e in exprs]
+    return {pw: PowL(pw.base, LogP(pw.base), pw.exp) for pw in powers
+            if len(by_base[pw.base]) > 1}
 
 
-def _lines(printer, targets, exprs, indent="    "):
-    exprs = _shared_logs(exprs)
+def _lines(printer, targets, exprs, indent="    ", shared=None):
+    if shared:
+        exprs = [sm.sympify(e).xreplace(shared) for e in exprs]
     temps, reduced = sm.cse(exprs, symbols=sm.numbered_symbols("_c"), optimizations="basic")
     out = [f"{indent}{printer.doprint(v)} = {printer.doprint(e)}" for v, e in temps]
     for tgt, e in zip(targets, reduced):
@@ -262,14 +264,15 @@ def generate_source(system) -> str:
 
     qdd = [sm.sympify(e).xreplace(rename) for e in system.qdd]
     outs = [sm.sympify(e).xreplace(rename) for e in system.outputs.values()]
+    shared = _shared_powers(qdd + outs)        # once for the three functions
     src = ["def rhs(t, y, p, dy):"]
     src += unpack()
     src += [f"    dy[{i}] = {ys[n + i]}" for i in range(n)]
-    src += _lines(printer, [f"dy[{n + i}]" for i in range(n)], qdd)
+    src += _lines(printer, [f"dy[{n + i}]" for i in range(n)], qdd, shared=shared)
     src += ["", "def grf(y, p):"] + unpack()
-    src += _lines(printer, ["_out"], [outs[0]]) + ["    return _out"]
+    src += _lines(printer, ["_out"], [outs[0]], shared=shared) + ["    return _out"]
     src += ["", "def outputs(y, p, out):"] + unpack()
-    src += _lines(printer, [f"out[{i}]" for i in range(len(outs))], outs)
+    src += _lines(printer, [f"out[{i}]" for i in range(len(outs))], outs, shared=shared)
     body = "\n".join(src) + "\n"
     return "import math\n\n" + helper_source(body) + body
 

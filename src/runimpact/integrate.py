@@ -214,9 +214,9 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     every grid row ``i`` the GRF goes to ``g_out[i]``, with ``acc_col >= 0``
     the state derivative ``acc_col`` (``rhs(0, y, p)``, as :func:`evaluate`
     computes it) to ``a_out[i]``, and ``y_max`` receives the largest value
-    of every coordinate (the first half of the state) over the grid rows
-    (it must start at ``-inf``; its velocity entries are left as they
-    are).  Both modes take the same steps and evaluate the same dense
+    of each coordinate ``y[:n // 2]`` over the grid rows (the state must be
+    ``[q, u]``, as a :class:`~runimpact.models.System`'s is; ``y_max`` must
+    start at ``-inf``, and its velocity entries are left as they are).  Both modes take the same steps and evaluate the same dense
     output, so their grid states are the same numbers.  The last returned
     value is the number of rows written (states or grid rows).
 

@@ -10,7 +10,8 @@
  *       a line-by-line port of runimpact.integrate.dopri5: the Dormand-Prince
  *       5(4) pair with the step-size control of scipy's RK45 (safety 0.9,
  *       factors 0.2-10, RMS error norm), the same initial step, the same
- *       4th-order dense output on the grid i*dtOut and the same take-off
+ *       4th-order dense output (by Horner's rule from a per-step
+ *       polynomial) on the grid i*dtOut and the same take-off
  *       event (the GRF falling to zero after contact, 60 bisections on the
  *       dense output);
  *   simulate(model, p, settings)
@@ -101,15 +102,22 @@
     return Math.sqrt(s / n);
   }
 
-  function dense(y, K, h, theta, out, n) {
-    // theta ** 3 and theta ** 4 as Numba computes an integer power (by squaring).
-    var th1 = theta, th2 = theta * theta, th3 = theta * th2, th4 = th2 * th2;
-    for (var j = 0; j < n; j++) {
-      var s = 0.0;
-      for (var i = 0; i < 7; i++) {
-        s += K[i][j] * (P[i][0] * th1 + P[i][1] * th2 + P[i][2] * th3 + P[i][3] * th4);
+  // The step's dense-output polynomial: Q[k][j] = h sum_i K[i][j] P[i][k]
+  // (row 1 of P is zero), once per accepted step, as runimpact.integrate does.
+  function denseCoefficients(K, h, Q, n) {
+    for (var k = 0; k < 4; k++) {
+      for (var j = 0; j < n; j++) {
+        var acc = K[0][j] * P[0][k];
+        for (var i = 2; i < 7; i++) { acc += K[i][j] * P[i][k]; }
+        Q[k][j] = h * acc;
       }
-      out[j] = y[j] + h * s;
+    }
+  }
+
+  // y(t + theta h) by Horner's rule, as runimpact.integrate's _dense.
+  function dense(y, Q, theta, out, n) {
+    for (var j = 0; j < n; j++) {
+      out[j] = y[j] + theta * (Q[0][j] + theta * (Q[1][j] + theta * (Q[2][j] + theta * Q[3][j])));
     }
   }
 
@@ -122,8 +130,9 @@
     var tOut = [0.0], yOut = [];
     var ev = [];
     var peak = [0.0, 0.0];
-    var K = [], j, r, s;
+    var K = [], Q = [], j, r, s;
     for (s = 0; s < 7; s++) { K.push(new Float64Array(n)); }
+    for (s = 0; s < 4; s++) { Q.push(new Float64Array(n)); }
     var y = Float64Array.from(y0);
     var yNew = new Float64Array(n), yTmp = new Float64Array(n);
     var err = new Float64Array(n), scale = new Float64Array(n), tmp = new Float64Array(n);
@@ -211,6 +220,7 @@
       }
       // Accepted step [t, t + h].
       var tNew = t + h;
+      denseCoefficients(K, h, Q, n);
       var fNew = grf(yNew, p);
       if (fNew > peak[0]) { peak[0] = fNew; peak[1] = tNew; }
       var stop = false;
@@ -221,7 +231,7 @@
         hi = 1.0;
         for (var it = 0; it < 60; it++) {
           var mid = 0.5 * (lo + hi);
-          dense(y, K, h, mid, yTmp, n);
+          dense(y, Q, mid, yTmp, n);
           if (grf(yTmp, p) > 0.0) { lo = mid; } else { hi = mid; }
         }
         tStop = t + hi * h;
@@ -236,7 +246,7 @@
         var theta = (nextOut - t) / h;
         if (theta > 1.0) { theta = 1.0; }
         var row = new Float64Array(n);
-        dense(y, K, h, theta, row, n);
+        dense(y, Q, theta, row, n);
         tOut.push(nextOut);
         yOut.push(row);
         iOut += 1;
@@ -245,7 +255,7 @@
       if (stop) {
         if (tOut[iOut - 1] < tStop) {
           var last = new Float64Array(n);
-          dense(y, K, h, hi, last, n);
+          dense(y, Q, hi, last, n);
           tOut.push(tStop);
           yOut.push(last);
           iOut += 1;
