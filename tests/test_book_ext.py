@@ -10,7 +10,8 @@ with no warning.  It checks that
 * the teacher's build removes all of the solution and keeps the exercise;
 * every notebook page carries the "Download and run this chapter" note, and
   the notebook it links to (and the page source the download button serves)
-  holds no solution;
+  holds no solution, and shows the glued values in its statements (Jupyter
+  does not render glue roles);
 * a figure cell's caption and name go to its image alone, not to a table the
   same cell displays, so ``{numref}`` resolves.
 
@@ -52,8 +53,12 @@ def _chapter() -> nbformat.NotebookNode:
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
     nb = nbformat.v4.new_notebook()
     nb.cells = [
+        code("from myst_nb import glue\nglue('ch_mass', '70.5 kg', display=False)\n"
+             "glue('ch_k', 20000.0, display=False)", metadata={"tags": ["remove-cell"]}),
         md("# A chapter\n\n## Exercises\n\n::::{exercise} Contact time\n:label: ch-ex1\n\n"
-           "Compute the contact time.\n\n**Your answer:** `tc` [s], checked to ±1e-6 s.\n::::"),
+           "Compute the contact time of a {glue:text}`ch_mass` runner on a "
+           "{glue:text}`ch_k:.0f` N/m spring.\n\n"
+           "**Your answer:** `tc` [s], checked to ±1e-6 s.\n::::"),
         code("tc = None  # [s]"),
         md("::::{solution-start} ch-ex1\n:class: dropdown\n::::\n\nSOLUTION-PROSE"),
         code(f"tc = 0.235\nprint('{ANSWER}')", metadata={"tags": ["solution"]}),
@@ -139,6 +144,9 @@ def test_download_note_and_student_notebook(builds):
         text = json.dumps(nb)
         assert "SOLUTION-PROSE" not in text and ANSWER not in text, nb_path
         assert "Compute the contact time" in text and "tc = None" in text and "check('tc'" in text
+        # Jupyter does not render glue roles: the values the build glued are pasted.
+        assert "a 70.5 kg runner on a 20000 N/m spring" in text, nb_path
+        assert "{glue:text}" not in text, nb_path
     # The index page (Markdown) gets no note.
     assert "Download and run this chapter" not in (html / "index.html").read_text(encoding="utf-8")
 

@@ -95,3 +95,27 @@ def test_tolerance_text():
     assert tolerance_text(rtol=1e-9) == "a relative 1e-9"
     assert tolerance_text(atol=0.05, unit="%") == "±0.05 %"
     assert tolerance_text() == "exactly"
+
+
+# ----------------------------------------------------------------------
+# paste_glue: the values a build glued, pasted into a downloaded notebook
+# ----------------------------------------------------------------------
+def test_paste_glue_pastes_what_the_book_shows_and_leaves_the_rest():
+    from runimpact.book.exercises import paste_glue, student_notebook
+    glue = {"m": {"data": {"text/plain": "'70.5 kg'"}},
+            "k": {"data": {"text/plain": "20000.0"}},
+            "lines": {"data": {"text/plain": ["'a", " b'"]}},
+            "fig": {"data": {"image/png": "..."}}}
+    text = ("{glue:text}`m`, {glue:text}`k:.1f` N/m, {glue:text}`k`, {glue:text}`lines`, "
+            "{glue:text}`fig`, {glue:text}`unknown`")
+    assert paste_glue(text, glue) == ("70.5 kg, 20000.0 N/m, 20000.0, a b, {glue:text}`fig`, "
+                                      "{glue:text}`unknown`")
+    nb = {"cells": [{"cell_type": "markdown", "metadata": {}, "source": "mass {glue:text}`m`"},
+                    {"cell_type": "code", "metadata": {}, "source": "x = '{glue:text}`m`'",
+                     "outputs": [], "execution_count": None}],
+          "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
+    out = student_notebook(nb, glue=glue)
+    assert out["cells"][0]["source"] == "mass 70.5 kg"
+    assert out["cells"][1]["source"] == "x = '{glue:text}`m`'"          # code is not touched
+    assert nb["cells"][0]["source"] == "mass {glue:text}`m`"              # the input is unchanged
+    assert student_notebook(nb)["cells"][0]["source"] == "mass {glue:text}`m`"

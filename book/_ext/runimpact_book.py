@@ -310,11 +310,17 @@ def _on_build_finished(app: Sphinx, exception) -> None:
     out = Path(app.outdir)
     downloads = out / DOWNLOADS
     downloads.mkdir(parents=True, exist_ok=True)
+    config = getattr(app.env, "mystnb_config", None)
+    glue_dir = Path(getattr(config, "output_folder", None) or out.parent / "jupyter_execute")
     for docname in sorted(app.env.found_docs):
         path = Path(app.env.doc2path(docname))
         if path.suffix != ".ipynb":
             continue
-        nb = student_notebook(json.loads(path.read_text(encoding="utf-8")))
+        # What the build glued for the chapter, pasted into the download's
+        # Markdown (Jupyter does not render MyST's glue roles).
+        glue_file = glue_dir / f"{docname}.glue.json"
+        glue = json.loads(glue_file.read_text(encoding="utf-8")) if glue_file.is_file() else None
+        nb = student_notebook(json.loads(path.read_text(encoding="utf-8")), glue=glue)
         text = json.dumps(nb, indent=1, ensure_ascii=False) + "\n"
         (downloads / f"{posixpath.basename(docname)}.ipynb").write_text(text, encoding="utf-8")
         source = out / "_sources" / f"{docname}.ipynb"

@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["CheckFailed", "NotAnswered", "check", "check_that", "tolerance_text",
-           "student_notebook", "exercises_of", "run_check"]
+           "student_notebook", "paste_glue", "exercises_of", "run_check"]
 
 
 class CheckFailed(AssertionError):
@@ -322,7 +322,46 @@ def exercises_of(nb: dict) -> list[dict]:
     return found
 
 
-def student_notebook(nb: dict) -> dict:
+_GLUE_TEXT = _re.compile(r"\{glue:text\}`([^`:]+)(?::([^`]*))?`")
+
+
+def _plain_text(text: str, fmt: str) -> str:
+    """A glued ``text/plain`` as the book pastes it (myst-nb's formatting when present)."""
+    try:
+        from myst_nb.core.variables import format_plain_text
+    except ImportError:
+        import ast
+        try:
+            value = ast.literal_eval(text)
+        except (SyntaxError, ValueError):
+            value = text
+        return format(value, fmt) if fmt else str(value)
+    return format_plain_text(text, fmt)
+
+
+def paste_glue(text: str, glue: dict) -> str:
+    """``text`` with each ``{glue:text}`name``` replaced by the value the book pastes there.
+
+    A downloaded notebook is read in Jupyter, which does not know MyST's
+    glue roles: a statement such as "the stiffness {glue:text}`k` ..." would
+    show the role instead of the number.  ``glue`` is what the book's build
+    glued for the chapter (name -> output, as myst-nb stores it in its
+    ``<chapter>.glue.json``: ``{"data": {"text/plain": ...}}``).  Roles
+    whose name is not in ``glue``, or whose value has no text, are left as
+    they are.
+    """
+    def paste(match):
+        out = glue.get(match.group(1))
+        data = out.get("data", {}) if isinstance(out, dict) else {}
+        if "text/plain" not in data:
+            return match.group(0)
+        plain = data["text/plain"]
+        return _plain_text("".join(plain) if isinstance(plain, list) else plain,
+                           match.group(2) or "")
+    return _GLUE_TEXT.sub(paste, text)
+
+
+def student_notebook(nb: dict, glue: dict | None = None) -> dict:
     """A copy of ``nb`` without solutions: what a student downloads.
 
     Removes the cells from each ``solution-start`` to its ``solution-end``
@@ -335,6 +374,10 @@ def student_notebook(nb: dict) -> dict:
     ----------
     nb : dict
         The notebook (nbformat 4 JSON as a dict); not changed.
+    glue : dict, optional
+        The values the book's build glued for this chapter (see
+        :func:`paste_glue`): pasted into the Markdown, so that the
+        statements read as in the book.
 
     Returns
     -------
@@ -354,7 +397,7 @@ def student_notebook(nb: dict) -> dict:
             text = _OLD_SOLUTION.sub("", _src(c))
             if not text.strip():
                 continue
-            c["source"] = text
+            c["source"] = paste_glue(text, glue) if glue else text
         else:
             c["outputs"] = []
             c["execution_count"] = None
