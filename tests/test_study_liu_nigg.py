@@ -387,3 +387,152 @@ def test_constants_are_the_targets():
     for i, (k, c) in ln.COUPLING_GRID.items():
         assert k[-1] == ln.K_VARIATION[1] and np.all(np.diff(k) == 1e3)
     assert (ln.K4_GRID["k4"][0], ln.K4_GRID["k4"][-1]) == ln.K_VARIATION
+
+
+# ------------------------------------------------------------------ no computed result typed
+
+def _sig_digits(text: str) -> int:
+    return len(text.replace(".", "").replace("-", "").lstrip("0"))
+
+
+def computed_patterns(values: dict[str, tuple]) -> dict[str, list[str]]:
+    """Regexes of computed results as prose would print them.
+
+    ``values`` maps a label to ``(value, fmt, unit)`` (a number) or
+    ``((low, high), fmt, unit)`` (a range).  A range is looked for as
+    low-dash-high; a number with three significant digits or more alone; a
+    shorter one only followed by its ``unit`` (a regex; ``None`` for alone),
+    since "8" or "27" alone occur in any text.
+    """
+    out = {}
+    for label, (value, fmt, unit) in values.items():
+        if isinstance(value, tuple):
+            lo, hi = (format(v, fmt) for v in value)
+            out[label] = [r"(?<![\d.])" + re.escape(lo) + _DASH + _number(hi)]
+            continue
+        text = format(value, fmt)
+        if _sig_digits(text) >= 3 or (unit is None and _sig_digits(text) >= 2):
+            out[label] = [_number(text)]
+        elif unit is not None:
+            out[label] = [_number(text) + r"\s*" + unit]
+    return out
+
+
+@pytest.fixture(scope="module")
+def chapter_results() -> dict[str, tuple]:
+    """The results the chapter computes and prints in its prose, recomputed
+    with the chapter's calls: label -> (value, format, unit)."""
+    from scipy import optimize
+    from scipy.integrate import trapezoid
+
+    from runimpact.studies.two_three_body import DERRICK_MEASURED
+
+    runs = {c: ln.simulate_ln(c) for c in ln.CONDITIONS}
+    res = {c: ln.result_metrics(r) for c, r in runs.items()}
+    bw = runs["hard"].body_weight()
+    out: dict[str, tuple] = {}
+    for c, m in res.items():
+        out[f"Fzi {c} [N]"] = (m.fzi, ".0f", None)
+    for c in ("hard", "soft"):
+        out[f"Fzi {c} [BW]"] = (res[c].fzi / bw, ".2f", "BW")
+    t = [1e3 * m.t_fzi for m in res.values()]
+    out["t_fzi of the conditions [ms]"] = ((min(t), max(t)), ".0f", None)
+    out["t_fzi hard, soft [ms]"] = ((1e3 * res["hard"].t_fzi, 1e3 * res["soft"].t_fzi), ".0f", None)
+    drop = [100 * (1 - res[c].fzi / res["hard"].fzi) for c in ("hard1", "hard2")]
+    out["coupling drop [%]"] = ((min(drop), max(drop)), ".0f", None)
+    out["shoe drop [%]"] = (100 * (1 - res["soft"].fzi / res["hard"].fzi), ".0f", "%")
+    out["a_z hard [g]"] = (res["hard"].az_g, ".0f", r"g\b")
+    sw = ln.coupling_sweeps()
+    rng = {n: (min(s.range(n)[0] for s in sw.values()), max(s.range(n)[1] for s in sw.values()))
+           for n in ("fzi_bw", "az_g", "dz_mm")}
+    out["sweep Fzi [BW]"] = (rng["fzi_bw"], ".2f", None)
+    out["sweep a_z [g]"] = (rng["az_g"], ".1f", None)
+    out["sweep d_z [cm]"] = (tuple(v / 10 for v in rng["dz_mm"]), ".0f", None)
+    out["sweep d_z [mm]"] = (rng["dz_mm"], ".0f", None)
+    out["d_z typical [mm]"] = (1e3 * res["hard"].dz, ".0f", "mm")
+    lrd = ln.loading_rate_definitions()
+    for c in ("hard", "soft"):
+        out[f"max dF/dt 0.1 ms {c} [N/ms]"] = (lrd["max dF/dt, 0.1 ms grid"][c] / 1e3, ".0f", "N/ms")
+        out[f"G 20-80 {c} [N/ms]"] = (lrd["20-80 % of the rise"][c] / 1e3, ".0f", "N/ms")
+    out["mean rate to peak hard [N/ms]"] = (lrd["mean touchdown to peak"]["hard"] / 1e3, ".0f", "N/ms")
+    V = np.linspace(0.2, 2.0, 37)
+    for w in ("all", "foot"):
+        vs = ln.velocity_sensitivity(V, which=w)
+        for c in ("hard", "soft"):
+            v = float(np.interp(ln.published_fzi()[c], vs[c].get("fzi"), V))
+            out[f"v for the published {c} peak ({w}) [m/s]"] = (v, ".2f", "m/s")
+            if f"{v:.2f}".endswith("0"):                     # printed without its last zero
+                out[f"v for the published {c} peak ({w}), one decimal [m/s]"] = (v, ".1f", "m/s")
+    var = {r["variant"]: r for r in ln.variant_table()}
+    pre = var["springs at static equilibrium"]
+    for c in ("hard", "soft"):
+        out[f"preload Fzi {c} [N]"] = (pre[c].fzi, ".0f", None)
+    out["preload t_fzi hard [ms]"] = (1e3 * pre["hard"].t_fzi, ".0f", "ms")
+    out["preload hard-soft gap [N]"] = (pre["hard"].fzi - pre["soft"].fzi, ".0f", None)
+    searches = ln.run_searches()
+    S = {r.label: r for r in searches}
+    err1 = [100 * S[k].max_rel_error for k in ("v0 (all masses)", "v0 of the foot only", "A_c",
+                                               "1999 masses, v0")]
+    out["one-variable fit errors [%]"] = ((min(err1), max(err1)), ".0f", None)
+    vac = [r for r in searches if {"v0", "A_c"} <= set(r.free)]
+    ac, v0 = [r.x["A_c"] for r in vac], [r.x["v0"] for r in vac]
+    a_typ = ln.ln_model("hard").values()["A_c"]
+    out["A_c of the searches"] = ((min(ac), max(ac)), ".2f", None)
+    out["how much softer"] = ((a_typ / max(ac), a_typ / min(ac)), ".0f", None)
+    out["v0 of the searches [m/s]"] = ((min(v0), max(v0)), ".1f", None)
+    out["v0 of the searches, two decimals [m/s]"] = ((min(v0), max(v0)), ".2f", None)
+    out["flight time [s]"] = ((2 * min(v0) / G, 2 * max(v0) / G), ".2f", None)
+    best = S["1999 masses, v0 + A_c"]
+    out["best v0 [m/s]"] = (best.x["v0"], ".2f", None)
+    out["best A_c"] = (best.x["A_c"], ".2f", None)
+    out["best t hard [ms]"] = (1e3 * best.t_fzi["hard"], ".1f", None)
+    for c in ("hard", "soft", "hard1"):
+        out[f"best G 20-80 {c} [N/ms]"] = (best.gzi_2080[c] / 1e3, ".0f", None)
+    out["best Fzi hard2 [N]"] = (best.fzi["hard2"], ".0f", None)
+    other = [S[k] for k in ("v0 + shoe stiffness a", "v0 + shoe damping c", "v0 + spring preload")]
+    t_o = [1e3 * r.t_fzi["hard"] for r in other]
+    out["other pairs' peak times [ms]"] = ((min(t_o), max(t_o)), ".0f", None)
+    pub_g = ln.published_gzi()
+    gr = [r.gzi_2080[c] / pub_g[c] for r in other for c in ("hard", "soft")]
+    out["other pairs' rate ratios"] = ((min(gr), max(gr)), ".0f", None)
+    out["Derrick et al.'s impact peaks [BW]"] = (DERRICK_MEASURED["impact"], ".2f", None)
+    # the solutions of the exercises
+    pub = ln.published_fzi()
+    v_pub = optimize.brentq(lambda v: ln.fzi_peak(ln.simulate_ln("hard", v0=v)).value - pub["hard"],
+                            0.6, 1.2, xtol=1e-4)
+    soft_at_v = ln.fzi_peak(ln.simulate_ln("soft", v0=v_pub)).value
+    out["exercise 1: soft at v_pub [N]"] = (soft_at_v, ".0f", None)
+    out["exercise 1: below the published [%]"] = (100 * (1 - soft_at_v / pub["soft"]), ".0f", "%")
+    p = ln.ln_model("hard").values()
+    for dt in (1e-5, 1e-6, 1e-7):
+        rate = p["A_c"] * p["c"] * ln.V0 ** (1 + p["d"]) * dt ** (p["d"] - 1) / 1e3
+        out[f"exercise 2: rate at {dt:g} s [N/ms]"] = (rate, ".0f", None)
+    r = runs["hard"]
+    masses = np.array([r.model.values()[f"m{i}"] for i in range(1, 5)])
+    out["exercise 3: impulse [N s]"] = (trapezoid(r.grf - r.body_weight(), r.t), ".2f", None)
+    out["exercise 3: momentum [N s]"] = (float(masses @ (r.v[0] - r.v[-1])), ".2f", None)
+    out["exercise 4: elasticity of Fzi to c2"] = (ln.fzi_elasticities()["c2"], ".2f", None)
+    f0 = ln.sweep_ln({"c2": np.array([0.0])}).get("fzi")[0]
+    out["exercise 4: Fzi at c2 = 0 [N]"] = (f0, ".0f", None)
+    out["exercise 4: above the soft shoe [%]"] = (100 * (f0 / res["soft"].fzi - 1), ".0f", "%")
+    return out
+
+
+def test_computed_patterns_find_typed_results():
+    nb = {"cells": [
+        {"cell_type": "markdown", "source": ["gives about 910 N and 668 N at 8–12 ms, 27 % apart"]},
+        {"cell_type": "markdown", "source": ["gives {glue:text}`ln.fzi.hard` N; 27 items; 8 g"]}]}
+    pats = computed_patterns({"hard": (910.4, ".0f", None), "soft": (668.2, ".0f", None),
+                              "t": ((8.2, 12.3), ".0f", None), "drop": (26.6, ".0f", "%"),
+                              "a_z": (7.96, ".0f", r"g\b"), "x": (0.11, ".2f", None)})
+    assert typed_numbers(nb, pats, code=False) == [
+        "cell 0: hard ('910')", "cell 0: soft ('668')", "cell 0: t ('8–12')", "cell 0: drop ('27 %')",
+        "cell 1: a_z ('8 g')"]
+
+
+def test_chapter_prose_types_no_computed_result(chapter_results):
+    """Every result the chapter computes reaches its prose through glue from the
+    cell that computes it: none of them is typed in the Markdown."""
+    nb = json.loads(CHAPTER.read_text(encoding="utf-8"))
+    assert len(chapter_results) > 50
+    assert typed_numbers(nb, computed_patterns(chapter_results), code=False) == []
