@@ -34,11 +34,12 @@ def entries():
 
 
 def _csv_ids():
-    """Ids of the shared targets file, then of the project's own."""
+    """Ids of the shared targets file, then of the project's own (the papers'
+    inputs, kind ``input``, are read but not scored: not listed)."""
     ids = []
     for path in (scorecard.find_targets(), scorecard.PROJECT_TARGETS):
         with open(path, newline="", encoding="utf-8") as fh:
-            ids += [row["id"] for row in csv.DictReader(fh)]
+            ids += [row["id"] for row in csv.DictReader(fh) if row["kind"] != scorecard.INPUT]
     return ids
 
 
@@ -518,3 +519,28 @@ def test_registered_not_yet_needs_a_reason(targets):
     n = next(x for x in targets if x.id == "mh09.shoe.slopes")
     assert scorecard.judge(n, scorecard.Outcome(None, "element parameters not published",
                                                 status="not-yet"))[0] == "not-yet"
+
+
+def test_inputs_are_read_but_never_scored():
+    """A paper's input (kind ``input``) has one source, read by the studies, but is
+    not a result: the scorecard does not list it and refuses a study registered for it."""
+    rows = [scorecard.Target("x.input", "paper", "2.1", "a set-up mass", "11.6", "kg", "input", ""),
+            scorecard.Target("x.result", "paper", "3", "a peak", "900", "N", "number", "")]
+    reg: dict = {}
+
+    @scorecard.reproduces("x.result", chapter="ch", registry=reg)
+    def study():
+        return {"x.result": scorecard.Outcome(905.0, "computed")}
+
+    entries = scorecard.compute(targets=rows, registry=reg)
+    assert [e.id for e in entries] == ["x.result"] and entries[0].status == "reproduced"
+    with pytest.raises(ValueError, match="inputs"):
+        scorecard.compute(["x.input"], targets=rows, registry=reg)
+
+    @scorecard.reproduces("x.input", chapter="ch", registry=reg)
+    def scored_input():
+        return {"x.input": 11.6}
+
+    with pytest.raises(ValueError, match="an input is read, not scored"):
+        scorecard.compute(targets=rows, registry=reg)
+    assert scorecard.parse_published(rows[0]) == 11.6

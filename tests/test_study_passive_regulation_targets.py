@@ -67,9 +67,11 @@ def test_setup_is_the_published_one():
     assert pr.N_INTERVALS == scorecard.published("wright98.cost.intervals")
     assert pr.N_TOUCHDOWNS == scorecard.published("wright98.subjects")
     assert sum(pr.SOLE_ROWS) == scorecard.published("wright98.sole.n_elements")
-    out = pr.setup_values()
-    assert set(out) == set(pr.SETUP_IDS.values()) - {pr.SETUP_IDS["pendulum_area"]}
-    assert all(o.status == "not-yet" and "not a result" in o.note for o in out.values())
+    # the paper's inputs: read here, never scored
+    for tid in pr.SETUP_IDS.values():
+        assert scorecard.target(tid).kind == scorecard.INPUT, tid
+    listed = {e.id for e in scorecard.compute()}
+    assert not listed & set(pr.SETUP_IDS.values())
 
 
 def test_module_constants_follow_the_table(tmp_path):

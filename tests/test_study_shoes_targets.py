@@ -63,7 +63,7 @@ def test_setup_is_the_published_one():
     assert m.params["m"] == setup["mass"] and m.params["v0"] == setup["velocity"]
     for tid in sh.PENDULUM_IDS.values():
         t = scorecard.target(tid)
-        assert t.source == "wright-et-al-1998" and t.where == "Fig 2 caption" and t.kind == "number"
+        assert t.source == "wright-et-al-1998" and t.where == "Fig 2 caption" and t.kind == "input"
         assert "not in the shared table" in t.note
 
 
@@ -72,7 +72,7 @@ def test_another_table_gives_another_setup(tmp_path, monkeypatch):
     monkeypatch.setattr(scorecard, "PROJECT_TARGETS", table)
     assert sh.pendulum_setup() == {"mass": 12.5, "velocity": 1.25, "area": 40.5e-4}
     check = sh.pendulum_setup_check()
-    assert check["wright98.pendulum.mass"].value == 12.5
+    assert set(check) == {"wright98.pendulum.setup"}       # the set-up rows are inputs, not scored
     assert "12.5 kg at 1.25 m/s" in check["wright98.pendulum.setup"].note
 
 

@@ -44,6 +44,13 @@ Statuses
     ``python -m runimpact scorecard`` prints the whole scorecard and then
     exits with status 1.
 
+Inputs
+------
+A row of kind ``input`` is a value a paper gives as an input of its study
+(a set-up parameter, a count, a model constant), not a result: the studies
+read it (:func:`published`) and the chapters glue it, so it has one source,
+but there is nothing to reproduce and the scorecard does not list it.
+
 Tolerance
 ---------
 A published number ``p`` printed with ``n`` decimals is reproduced by ``r``
@@ -99,6 +106,7 @@ __all__ = [
     "published",
     "planned_chapter",
     "parse_published",
+    "INPUT",
     "tolerance",
     "judge",
     "compute",
@@ -131,7 +139,9 @@ PROJECT_TARGETS = Path(__file__).resolve().with_name("targets.csv")
 #: The package's copy of the shared targets file, used where that is not found.
 PACKAGED_SHARED_TARGETS = Path(__file__).resolve().with_name(TARGETS_FILENAME)
 #: Kinds of target.
-KINDS = ("number", "range", "claim", "curve")
+KINDS = ("number", "range", "claim", "curve", "input")
+#: The kind of a paper's input: read and glued, never scored (see the module docstring).
+INPUT = "input"
 
 #: The study modules, imported by :func:`compute` to fill the registry.
 STUDY_PACKAGE = "runimpact.studies"
@@ -745,7 +755,8 @@ def compute(ids: Iterable[str] | None = None, *, targets=None,
     Returns
     -------
     list of Entry
-        One entry per requested target, in file order.  Each study runs at
+        One entry per requested target, in file order, except the papers'
+        inputs (kind ``input``), which are not scored.  Each study runs at
         most once.  A study that raises gives status ``error`` for all its
         targets (see the module docstring); other studies are unaffected.
 
@@ -753,10 +764,20 @@ def compute(ids: Iterable[str] | None = None, *, targets=None,
     ------
     KeyError
         If an id is not in the targets file.
+    ValueError
+        If an id is an input, or a study is registered for one.
     FileNotFoundError
         If no targets file is found.
     """
     rows = _resolve_targets(targets)
+    inputs = {t.id for t in rows if t.kind == INPUT}
+    if ids is not None:
+        ids = list(ids)
+        asked = [i for i in ids if i in inputs]
+        if asked:
+            raise ValueError(f"{asked} are inputs of the papers' studies (kind 'input'), not "
+                             f"results: they are read, not scored")
+    rows = [t for t in rows if t.id not in inputs]
     if registry is None:
         importlib.import_module(STUDY_PACKAGE)
         registry = REGISTRY
@@ -767,6 +788,10 @@ def compute(ids: Iterable[str] | None = None, *, targets=None,
         if unknown:
             raise KeyError(f"unknown target id(s) {unknown}; see the targets file")
         rows = [t for t in rows if t.id in set(wanted)]
+    scored = [i for i in inputs if i in registry]
+    if scored:
+        raise ValueError(f"inputs {sorted(scored)} (kind 'input') are registered as results of "
+                         f"{sorted({registry[i].name for i in scored})}: an input is read, not scored")
     results: dict[str, Mapping[str, Any] | BaseException] = {}
     entries = []
     for t in rows:

@@ -117,7 +117,7 @@ from ..book.scorecard import Outcome, published, reproduces
 
 __all__ = [
     "CHAPTER", "CLAIM_IDS", "SPLIT_ID", "RUNNER", "N_TOUCHDOWNS", "WINDOW", "N_INTERVALS", "SOLE_ROWS",
-    "STRIP_WIDTH", "PENDULUM_AREA", "SETUP_IDS", "TABLE1_MUSCLES", "table1_forces", "setup_values",
+    "STRIP_WIDTH", "PENDULUM_AREA", "SETUP_IDS", "TABLE1_MUSCLES", "table1_forces",
     "SHOES", "WRIGHT_FORCES", "LUMPED", "N_NODES", "ONSET_BOUNDS", "LEVEL_BOUNDS",
     "FIT_FILE", "FIT_SETTINGS", "REDUCED_SETTINGS", "ALPHA", "LOADING_RATE_READINGS", "KNEE_RATE_READINGS",
     "FAILED_COST",
@@ -1014,46 +1014,6 @@ def comparison(length: float | None = None) -> list:
 
 
 # ========================================================================== scorecard
-_SETUP_ROWS = ("window", "strip_width", "max_force", "n_elements", "intervals", "subjects", "height", "mass")
-
-
-@reproduces(*(SETUP_IDS[k] for k in _SETUP_ROWS), chapter=CHAPTER)
-def setup_values() -> Mapping[str, Outcome]:
-    """Wright's set-up values that the study takes as inputs: listed, not reproduced.
-
-    The window, the strip width w, Table 1's forces, the counts of sole
-    elements, intervals and subjects enter the study as given (read from
-    their rows), and the model male's height and mass are quoted beside the
-    runner's, so nothing is computed that could differ from them; each row
-    is returned with status ``not-yet`` and a note that says where the
-    value is used.
-    """
-    where = {
-        "window": (1e3 * WINDOW, "ms", "the simulated and analysed window after touchdown (peak, mean rates)"),
-        "strip_width": (STRIP_WIDTH, "m", "the strip width of the area factor f of eqn (2) of every sole square"),
-        "max_force": (None, "N", "the maximum isometric forces of the planar model's eight muscles (the toe "
-                                 "muscles' added to the soleus and tibialis anterior; tibialis posterior and "
-                                 "peroneals left out)"),
-        "n_elements": (sum(SOLE_ROWS), "elements",
-                       "the number of squares of the sole (the chapter's rows of squares add up to it)"),
-        "intervals": (N_INTERVALS, "intervals", "the sampled intervals of the fitted cost I, eqn (3)"),
-        "subjects": (N_TOUCHDOWNS, "initial conditions", "the number of touchdowns that stand in for the subjects"),
-        "height": (published(SETUP_IDS["height"]), "cm", "a reference only: the model is scaled to the runner's "
-                                                         "height (the chapter compares the two)"),
-        "mass": (published(SETUP_IDS["mass"]), "kg", "a reference only: the model is scaled to the runner's mass "
-                                                     "(the chapter compares the two)")}
-    out = {}
-    assert set(where) == set(_SETUP_ROWS)
-    for key, (value, unit, use) in where.items():
-        shown = "" if value is None else f" ({value:g} {unit})"
-        out[SETUP_IDS[key]] = Outcome(
-            value if value is not None else list(_TABLE1.values()),
-            f"A set-up value of the paper, not a result: the study takes it as given{shown}, read "
-            f"from this row, as {use}; nothing is computed that could be compared with it. The results of "
-            "the study are the three claims and the split of the nine peaks.", status="not-yet")
-    return out
-
-
 def _fmt_counts(test) -> str:
     return f"{test['hard_higher']} higher in the hard shoe, {test['soft_higher']} in the soft"
 

@@ -1237,7 +1237,7 @@ def loading_rate_vs_interval(s, intervals: Sequence[float] = (1e-3, 3e-4, 1e-4, 
 # ---------------------------------------------------------------------------
 
 
-@reproduces("wright98.pendulum.setup", *PENDULUM_IDS.values(), HARDNESS_ID, chapter="shoes")
+@reproduces("wright98.pendulum.setup", chapter="shoes")
 def pendulum_setup_check() -> Mapping[str, Outcome]:
     """The pendulum impact test of Wright et al. (1998, Fig. 2) with the Table 2 shoes.
 
@@ -1255,16 +1255,13 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
     digitised.
 
     The three set-up values (:data:`PENDULUM_IDS`) are the simulated test's
-    inputs, not results, and the shoes' hardness (:data:`HARDNESS_ID`) names
-    them: their rows are listed with status ``not-yet`` and a note that says
-    so (nothing is computed that could differ from them).
+    inputs, and the shoes' hardness (:data:`HARDNESS_ID`) names them: their
+    rows are of kind ``input``, read here, not scored.
 
     Returns
     -------
     dict
-        ``{"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}``
-        and, for each id of :data:`PENDULUM_IDS`, ``Outcome(value used, note,
-        status="not-yet")``, and ``HARDNESS_ID`` likewise.
+        ``{"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}``.
     """
     tests = {k: pendulum_test(f"wright-{k}") for k in ("hard", "soft")}
     ln = {k: pendulum_test(f"ln-{k}") for k in ("hard", "soft")}
@@ -1300,20 +1297,7 @@ def pendulum_setup_check() -> Mapping[str, Outcome]:
             "(or of Aerts & De Clercq 1993) digitised.")
     value = [tests["hard"].peak_force, 1e3 * tests["hard"].max_deformation,
              tests["soft"].peak_force, 1e3 * tests["soft"].max_deformation]
-    used = {"mass": (setup["mass"], "kg"), "velocity": (setup["velocity"], "m/s"),
-            "area": (1e4 * setup["area"], "cm^2")}
     out = {"wright98.pendulum.setup": Outcome(value, note, status="not-yet")}
-    for key, tid in PENDULUM_IDS.items():
-        v, unit = used[key]
-        out[tid] = Outcome(v, f"A set-up value of the impact test, not a result: the simulated pendulum test "
-                              f"takes it as its input ({v:g} {unit}, read from this row), so nothing is computed "
-                              "that could be compared with it. What the test produces, the force-deformation "
-                              "curves of the two shoes, waits for the curves of Fig. 2 to be digitised.",
-                           status="not-yet")
-    out[HARDNESS_ID] = Outcome(list(scorecard.published(HARDNESS_ID)), (
-        "The hardness of the two shoes, not a result: it names the shoes whose Table 2 parameters are "
-        "simulated (their labels read it from this row); nothing is computed that could be compared with it."),
-        status="not-yet")
     return out
 
 
