@@ -534,8 +534,8 @@ def test_inputs_are_read_but_never_scored():
 
     entries = scorecard.compute(targets=rows, registry=reg)
     assert [e.id for e in entries] == ["x.result"] and entries[0].status == "reproduced"
-    with pytest.raises(ValueError, match="inputs"):
-        scorecard.compute(["x.input"], targets=rows, registry=reg)
+    assert scorecard.compute(["x.input", "x.result"], targets=rows, registry=reg)[0].id == "x.result"
+    assert scorecard.compute(["x.input"], targets=rows, registry=reg) == []
 
     @scorecard.reproduces("x.input", chapter="ch", registry=reg)
     def scored_input():

@@ -756,7 +756,7 @@ def compute(ids: Iterable[str] | None = None, *, targets=None,
     -------
     list of Entry
         One entry per requested target, in file order, except the papers'
-        inputs (kind ``input``), which are not scored.  Each study runs at
+        inputs (kind ``input``), which are never scored (asked for or not).  Each study runs at
         most once.  A study that raises gives status ``error`` for all its
         targets (see the module docstring); other studies are unaffected.
 
@@ -765,18 +765,14 @@ def compute(ids: Iterable[str] | None = None, *, targets=None,
     KeyError
         If an id is not in the targets file.
     ValueError
-        If an id is an input, or a study is registered for one.
+        If a study is registered for an input.
     FileNotFoundError
         If no targets file is found.
     """
     rows = _resolve_targets(targets)
     inputs = {t.id for t in rows if t.kind == INPUT}
-    if ids is not None:
-        ids = list(ids)
-        asked = [i for i in ids if i in inputs]
-        if asked:
-            raise ValueError(f"{asked} are inputs of the papers' studies (kind 'input'), not "
-                             f"results: they are read, not scored")
+    if ids is not None:                 # inputs asked for are left out, like every input
+        ids = [i for i in ids if i not in inputs]
     rows = [t for t in rows if t.id not in inputs]
     if registry is None:
         importlib.import_module(STUDY_PACKAGE)
