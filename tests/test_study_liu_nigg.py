@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from pathlib import Path
 
 import numpy as np
 import pytest
+from typed_values import computed_patterns, number, target_patterns, typed
 
 from runimpact import metrics
 from runimpact.book import scorecard
@@ -284,52 +284,11 @@ def test_scorecard_rows_of_the_chapter():
 # ------------------------------------------------------------------ no published number typed twice
 
 CHAPTER = Path(__file__).resolve().parents[1] / "book" / "liu-nigg.ipynb"
-#: Roles whose argument is a name, not text: what they hold is never a typed number.
-_ROLES = re.compile(r"\{(?:glue:text|glue|cite:[pt]|numref|ref|eq)\}`[^`]*`|\(\S+\)=")
-_DASH = r"\s*(?:-|–|—|to)\s*"
-
-
-def _number(text: str) -> str:
-    """Regex of a printed number standing alone (not part of a longer number)."""
-    return r"(?<![\d.])" + re.escape(text) + r"(?![\d]|\.\d)"
 
 
 def typed_numbers(nb: dict, printed: dict[str, list[str]], *, code: bool = True) -> list[str]:
-    """Where a notebook types one of the ``printed`` numbers again: "cell i: what (text)".
-
-    ``printed`` maps a label to the texts to look for, each a regex (a
-    number, or a range's low-dash-high).  Markdown is searched without its
-    roles (glue, citations, references); code cells when ``code`` is true.
-    """
-    hits = []
-    for i, cell in enumerate(nb["cells"]):
-        if cell["cell_type"] == "markdown":
-            text = _ROLES.sub(" ", "".join(cell["source"]))
-        elif cell["cell_type"] == "code" and code:
-            text = "".join(cell["source"])
-        else:
-            continue
-        for label, patterns in printed.items():
-            for pat in patterns:
-                m = re.search(pat, text)
-                if m:
-                    hits.append(f"cell {i}: {label} ({m.group(0)!r})")
-    return hits
-
-
-def _target_patterns(ids) -> dict[str, list[str]]:
-    """Each target's printed number(s) as regexes: every part of a number or
-    list with two digits or more, and a range as low-dash-high."""
-    from runimpact.book.report import published_parts
-    out = {}
-    for tid in ids:
-        parts = published_parts(tid)
-        if scorecard.target(tid).kind == "range":
-            out[tid] = [r"(?<![\d.])" + re.escape(parts["low"]) + _DASH + _number(parts["high"])]
-        else:
-            out[tid] = [_number(p) for k, p in parts.items()
-                        if (k or len(parts) == 1) and len(p.replace(".", "").lstrip("0")) >= 2]
-    return out
+    """Where a notebook types one of the ``printed`` regexes again: "cell i: label ('text')"."""
+    return [str(h) for h in typed(nb, printed, code=code)]
 
 
 def _chapter_targets() -> list[str]:
@@ -344,21 +303,26 @@ def test_typed_numbers_finds_retyped_values():
         {"cell_type": "markdown", "source": ["about 23 ms, {glue:text}`ln00.hard.impact_time` ms"]},
         {"cell_type": "markdown", "source": ["the 6–16 kN/m range; 0.23 s; 123 N; 16.3"]},
         {"cell_type": "code", "source": ["T = 0.023  # s\n", "x = 23e-3\n"]}]}
-    k_range = _target_patterns(["nl99.k_variation_range"])["nl99.k_variation_range"]
-    pats = {"t": [_number("23")], "k": k_range}
+    k_range = target_patterns(["nl99.k_variation_range"])["nl99.k_variation_range"]
+    pats = {"t": [number("23")], "k": k_range}
     assert typed_numbers(nb, pats) == ["cell 0: t ('23')", "cell 1: k ('6–16')", "cell 2: t ('23')"]
     assert typed_numbers(nb, pats, code=False) == ["cell 0: t ('23')", "cell 1: k ('6–16')"]
-    assert typed_numbers({"cells": nb["cells"][:1]}, {"glued only": [_number("9")]}) == []
+    assert typed_numbers({"cells": nb["cells"][:1]}, {"glued only": [number("9")]}) == []
+    # a figure's caption and alt text are prose too; a cross-reference is not
+    fig = {"cell_type": "code", "source": ["plot()\n"], "metadata": {"mystnb": {
+        "figure": {"caption": "peaks near 23 ms", "name": "fig-23"}, "image": {"alt": "23 ms"}}}}
+    assert typed_numbers({"cells": [fig]}, pats, code=False) == ["cell 0: t ('23')", "cell 0: t ('23')"]
+    assert typed_numbers({"cells": [{"cell_type": "markdown", "source": ["{numref}`fig-23`"]}]}, pats) == []
 
 
-def test_chapter_types_no_published_number():
+def test_chapter_types_no_publishednumber():
     """The chapter reads every published number from the targets table (glue in
     the prose, scorecard.published in code): none of them is typed in a cell."""
     nb = json.loads(CHAPTER.read_text(encoding="utf-8"))
     ids = _chapter_targets()
     assert {"ln00.hard.impact_time", "nl99.discussion.dz", "nl99.k_variation_range",
             "nl99.masses.prose", "nl99.hard.impact_peak", "nl99.sweep.dz_range"} <= set(ids)
-    assert typed_numbers(nb, _target_patterns(ids)) == []
+    assert typed_numbers(nb, target_patterns(ids)) == []
 
 
 def test_chapter_prose_types_no_model_parameter():
@@ -371,9 +335,9 @@ def test_chapter_prose_types_no_model_parameter():
     texts["total mass [kg]"] = [f"{sum(h[f'm{i}'] for i in range(1, 5)):.2f}"]
     texts.update({f"{k} [N s/m]": [f"{h[k]:g}"] for k in ("c1", "c2", "c4")})
     texts.update({f"{k} {s}": [f"{vals[s][k]:g}"] for k in ("b", "d") for s in vals})
-    printed = {k: [_number(t) for t in v if len(t.replace(".", "").lstrip("0")) >= 2]
+    printed = {k: [number(t) for t in v if len(t.replace(".", "").lstrip("0")) >= 2]
                for k, v in texts.items()}
-    printed["v0 [m/s]"] = [_number(f"{ln.V0:g}")]      # one digit, but no other number here reads so
+    printed["v0 [m/s]"] = [number(f"{ln.V0:g}")]      # one digit, but no other number here reads so
     assert typed_numbers(nb, printed, code=False) == []
 
 
@@ -390,33 +354,6 @@ def test_constants_are_the_targets():
 
 
 # ------------------------------------------------------------------ no computed result typed
-
-def _sig_digits(text: str) -> int:
-    return len(text.replace(".", "").replace("-", "").lstrip("0"))
-
-
-def computed_patterns(values: dict[str, tuple]) -> dict[str, list[str]]:
-    """Regexes of computed results as prose would print them.
-
-    ``values`` maps a label to ``(value, fmt, unit)`` (a number) or
-    ``((low, high), fmt, unit)`` (a range).  A range is looked for as
-    low-dash-high; a number with three significant digits or more alone; a
-    shorter one only followed by its ``unit`` (a regex; ``None`` for alone),
-    since "8" or "27" alone occur in any text.
-    """
-    out = {}
-    for label, (value, fmt, unit) in values.items():
-        if isinstance(value, tuple):
-            lo, hi = (format(v, fmt) for v in value)
-            out[label] = [r"(?<![\d.])" + re.escape(lo) + _DASH + _number(hi)]
-            continue
-        text = format(value, fmt)
-        if _sig_digits(text) >= 3 or (unit is None and _sig_digits(text) >= 2):
-            out[label] = [_number(text)]
-        elif unit is not None:
-            out[label] = [_number(text) + r"\s*" + unit]
-    return out
-
 
 @pytest.fixture(scope="module")
 def chapter_results() -> dict[str, tuple]:

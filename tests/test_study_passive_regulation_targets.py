@@ -10,14 +10,10 @@ values do not appear as literals in the study module or the chapter.
 
 from __future__ import annotations
 
-import csv
-import json
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from typed_values import last_json, number, other_targets_table, run_with_targets, typed, typed_in_text
 
 from runimpact import contact as ct
 from runimpact.book import scorecard
@@ -31,25 +27,6 @@ OTHER = {"wright98.window": "40", "wright98.sole.strip_width": "0.02", "wright98
          "wright98.model.height": "170"}
 #: Printed values distinctive enough to search for as literals (the window as the module's seconds too).
 DISTINCT = ("wright98.pendulum.area", "wright98.table1.max_force")
-
-
-def other_table(tmp_path: Path, changes: dict[str, str]) -> Path:
-    """A copy of the project's targets table with the published values of ``changes`` replaced."""
-    with open(scorecard.PROJECT_TARGETS, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    assert set(changes) <= {r["id"] for r in rows}
-    for r in rows:
-        r["published"] = changes.get(r["id"], r["published"])
-    out = tmp_path / "targets.csv"
-    with open(out, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(scorecard.TARGET_COLUMNS))
-        w.writeheader()
-        w.writerows(rows)
-    return out
-
-
-def literal(value: str) -> re.Pattern:
-    return re.compile(r"(?<![\d.])" + re.escape(value) + r"(?!\d)")
 
 
 def test_setup_is_the_published_one():
@@ -75,19 +52,14 @@ def test_setup_is_the_published_one():
 
 
 def test_module_constants_follow_the_table(tmp_path):
-    table = other_table(tmp_path, OTHER)
-    code = ("import json, sys, pathlib\n"
-            "import runimpact.book.scorecard as s\n"
-            "s.PROJECT_TARGETS = pathlib.Path(sys.argv[1])\n"
+    table = other_targets_table(tmp_path, OTHER)
+    code = ("import json\n"
             "import runimpact.studies.passive_regulation as pr\n"
             "sole = pr.sole_layout(0.25)\n"
             "print(json.dumps([pr.WINDOW, pr.STRIP_WIDTH, pr.PENDULUM_AREA, pr.WRIGHT_FORCES, pr.LUMPED,\n"
             "                  sole.strip, float(sole.factors[0]), pr.N_INTERVALS, pr.N_TOUCHDOWNS,\n"
             "                  pr.LOADING_RATE_READINGS['loading_rate']]))\n")
-    out = subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True,
-                         check=True, cwd=tmp_path)
-    window, w, area, forces, lumped, strip, f0, intervals, n, reading = json.loads(
-        out.stdout.strip().splitlines()[-1])
+    window, w, area, forces, lumped, strip, f0, intervals, n, reading = last_json(run_with_targets(table, code))
     assert (intervals, n) == (30, 7) and "first 40 ms" in reading
     assert (window, w, strip) == (0.04, 0.02, 0.02)
     assert area == pytest.approx(40.5e-4, rel=1e-15)
@@ -98,23 +70,39 @@ def test_module_constants_follow_the_table(tmp_path):
                                rel=1e-12)
 
 
+def setup_patterns() -> dict[str, list[str]]:
+    """The distinctive printed set-up values (each part of a list) and the window in seconds, as
+    typed in prose or code (``1000`` and ``1000.0`` alike)."""
+    out = {}
+    for tid in DISTINCT:
+        for p in scorecard.target(tid).published.split("/"):
+            out.setdefault(f"{tid} {p}", []).append(number(p, trailing_decimals=True))
+    window = f"{scorecard.published('wright98.window') / 1e3:g}"
+    out[f"wright98.window in s ({window})"] = [number(window, trailing_decimals=True)]
+    return out
+
+
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
 def test_published_setup_is_not_typed_again(path):
-    text = path.read_text(encoding="utf-8")
-    printed = [scorecard.target(t).published for t in DISTINCT]
-    numbers = [p for v in printed for p in v.split("/")]
-    numbers.append(f"{scorecard.published('wright98.window') / 1e3:g}")      # the window in seconds
-    for n in numbers:
-        hits = [m.start() for m in literal(n).finditer(text)]
-        assert not hits, (f"{path.name} types the published {n} again (at {hits[:3]}); read it with "
-                          "scorecard.published or the module's constants, glue it with glue_targets")
+    pats = setup_patterns()
+    hits = typed(path, pats) if path.suffix == ".ipynb" else typed_in_text(path.read_text(encoding="utf-8"), pats)
+    assert not hits, (f"{path.name} types a published value again: {[str(h) for h in hits[:3]]}; read it with "
+                      "scorecard.published or the module's constants, glue it with glue_targets")
+
+
+def test_the_scan_finds_a_typed_setup():
+    forces = scorecard.target("wright98.table1.max_force").published.split("/")
+    nb = {"cells": [{"cell_type": "markdown", "metadata": {}, "source": [f"the vasti ({forces[4]} N)"]},
+                    {"cell_type": "code", "metadata": {}, "source": [f"F = {forces[0]}.0\nA = 1{forces[1]}\n"]},
+                    {"cell_type": "markdown", "metadata": {"mystnb": {"figure": {"caption": f"{forces[2]} N"}}},
+                     "source": ["{glue:text}`wright98.table1.max_force`"]}]}
+    assert [(h.where, h.typed) for h in typed(nb, setup_patterns())] == [
+        ("cell 0", forces[4]), ("cell 1", forces[0]), ("cell 2", forces[2])]
+    window = f"{scorecard.published('wright98.window') / 1e3:g}"
+    assert [h.where for h in typed_in_text(f"WINDOW = {window}  # s\n", setup_patterns())] == ["line 1"]
 
 
 def test_a_sole_that_does_not_add_up_to_the_papers_elements_is_refused(tmp_path):
-    table = other_table(tmp_path, {"wright98.sole.n_elements": "70"})
-    code = ("import sys, pathlib\n"
-            "import runimpact.book.scorecard as s\n"
-            "s.PROJECT_TARGETS = pathlib.Path(sys.argv[1])\n"
-            "import runimpact.studies.passive_regulation\n")
-    out = subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True, cwd=tmp_path)
+    table = other_targets_table(tmp_path, {"wright98.sole.n_elements": "70"})
+    out = run_with_targets(table, "import runimpact.studies.passive_regulation\n", check=False)
     assert out.returncode != 0 and "SOLE_ROWS has 66 squares, Wright's sole 70 elements" in out.stderr

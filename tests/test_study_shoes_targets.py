@@ -12,14 +12,10 @@ study module or the chapter.
 
 from __future__ import annotations
 
-import csv
-import json
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from typed_values import last_json, number, other_targets_table, run_with_targets, typed, typed_in_text
 
 from runimpact.book import scorecard
 from runimpact.studies import shoes as sh
@@ -31,24 +27,11 @@ OTHER = {"wright98.pendulum.mass": "12.5", "wright98.pendulum.velocity": "1.25",
          "wright98.pendulum.area": "40.5", "wright98.shoe.hardness": "70/35"}
 
 
-def other_table(tmp_path: Path, changes: dict[str, str]) -> Path:
-    """A copy of the project's targets table with the published values of ``changes`` replaced."""
-    with open(scorecard.PROJECT_TARGETS, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    assert set(changes) <= {r["id"] for r in rows}
-    for r in rows:
-        r["published"] = changes.get(r["id"], r["published"])
-    out = tmp_path / "targets.csv"
-    with open(out, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(scorecard.TARGET_COLUMNS))
-        w.writeheader()
-        w.writerows(rows)
-    return out
-
-
-def literal(value: str) -> re.Pattern:
-    """A number as typed, not as part of a longer number."""
-    return re.compile(r"(?<![\d.])" + re.escape(value) + r"(?!\d)")
+def typed_in(path: Path, patterns: dict[str, list[str]]) -> list[str]:
+    """Where the study module or the chapter (Markdown and code) types one of ``patterns``."""
+    hits = typed(path, patterns) if path.suffix == ".ipynb" else typed_in_text(path.read_text(encoding="utf-8"),
+                                                                               patterns)
+    return [str(h) for h in hits]
 
 
 def test_setup_is_the_published_one():
@@ -68,7 +51,7 @@ def test_setup_is_the_published_one():
 
 
 def test_another_table_gives_another_setup(tmp_path, monkeypatch):
-    table = other_table(tmp_path, OTHER)
+    table = other_targets_table(tmp_path, OTHER)
     monkeypatch.setattr(scorecard, "PROJECT_TARGETS", table)
     assert sh.pendulum_setup() == {"mass": 12.5, "velocity": 1.25, "area": 40.5e-4}
     check = sh.pendulum_setup_check()
@@ -78,16 +61,12 @@ def test_another_table_gives_another_setup(tmp_path, monkeypatch):
 
 def test_module_constants_follow_the_table(tmp_path):
     """A fresh interpreter importing the module with another table gets other constants."""
-    table = other_table(tmp_path, OTHER)
-    code = ("import json, sys, pathlib\n"
-            "import runimpact.book.scorecard as s\n"
-            "s.PROJECT_TARGETS = pathlib.Path(sys.argv[1])\n"
+    table = other_targets_table(tmp_path, OTHER)
+    code = ("import json\n"
             "import runimpact.studies.shoes as sh\n"
             "print(json.dumps([sh.PENDULUM_MASS, sh.PENDULUM_VELOCITY, sh.PENDULUM_AREA, sh.HEEL_TEST,\n"
             "                  sh.shoe('wright-hard').label, sh.shoe('wright-soft').label]))\n")
-    out = subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True,
-                         check=True, cwd=tmp_path)
-    mass, velocity, area, heel, hard, soft = json.loads(out.stdout.strip().splitlines()[-1])
+    mass, velocity, area, heel, hard, soft = last_json(run_with_targets(table, code))
     assert (hard, soft) == ("Wright hard (EVA 70 Asker C)", "Wright soft (EVA 35 Asker C)")
     assert (mass, velocity, heel) == (12.5, 1.25, {"mass": 12.5, "velocity": 1.25})
     assert area == pytest.approx(40.5e-4, rel=1e-15)
@@ -101,20 +80,35 @@ def _table2_literals() -> list[str]:
 
 def test_table2_values_are_glued_not_typed():
     """The chapter quotes Table 2 from the library's shoes (the one copy in code), never typed."""
-    text = FILES[1].read_text(encoding="utf-8")
-    for n in _table2_literals():
-        assert not literal(n).search(text), f"shoes.ipynb types {n} of Table 2 again"
+    table2 = {f"Table 2's {n}": [number(n, trailing_decimals=True)] for n in _table2_literals()}
+    assert typed_in(FILES[1], table2) == [], "shoes.ipynb types Table 2 again"
+    hardness = {f"hardness {n:g}": [rf"EVA\s+{n:g}\s+Asker"] for n in scorecard.published(sh.HARDNESS_ID)}
     for path in FILES:
-        for n in scorecard.published(sh.HARDNESS_ID):
-            assert not re.search(rf"EVA\s+{n:g}\s+Asker", path.read_text(encoding="utf-8")), (path.name, n)
+        assert typed_in(path, hardness) == [], path.name
+    text = FILES[1].read_text(encoding="utf-8")
     assert "{glue:text}`sh.w.hard.c`" in text and "{glue:text}`wright98.sole.n_elements`" in text
+
+
+def setup_patterns() -> dict[str, list[str]]:
+    """The pendulum's printed set-up values as typed in prose or code (``12.5`` and ``12.50`` alike)."""
+    return {tid: [number(scorecard.target(tid).published, trailing_decimals=True)]
+            for tid in sh.PENDULUM_IDS.values()}
 
 
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
 def test_published_setup_is_not_typed_again(path):
-    text = path.read_text(encoding="utf-8")
-    for tid in sh.PENDULUM_IDS.values():
-        printed = scorecard.target(tid).published
-        hits = [m.start() for m in literal(printed).finditer(text)]
-        assert not hits, (f"{path.name} types the published {printed} of {tid} again (at {hits[:3]}); "
-                          "read it with scorecard.published / glue it with glue_targets")
+    hits = typed_in(path, setup_patterns())
+    assert not hits, (f"{path.name} types a published set-up value again: {hits[:3]}; "
+                      "read it with scorecard.published / glue it with glue_targets")
+
+
+def test_the_scan_finds_a_typed_setup():
+    # as the chapter and module would type them: in prose, in code (also with trailing decimals), in a docstring
+    mass = scorecard.target("wright98.pendulum.mass").published
+    nb = {"cells": [{"cell_type": "markdown", "source": [f"a pendulum of {mass} kg"], "metadata": {}},
+                    {"cell_type": "markdown", "source": ["{glue:text}`wright98.pendulum.mass` kg"], "metadata": {}},
+                    {"cell_type": "code", "source": [f"m = {mass}  # kg\n"], "metadata": {}}]}
+    pats = setup_patterns()
+    assert [h.where for h in typed(nb, pats)] == ["cell 0", "cell 2"]
+    assert [h.where for h in typed_in_text(f'"""x"""\nM = {mass}  # kg\n', pats)] == ["line 2"]
+    assert not typed_in_text(f"M = 1{mass}\n", pats)

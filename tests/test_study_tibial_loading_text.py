@@ -14,13 +14,11 @@ changed source changes what is looked for.
 
 from __future__ import annotations
 
-import io
-import json
 import re
-import tokenize
 from pathlib import Path
 
 import pytest
+from typed_values import load_notebook, number, typed, typed_floats
 
 from runimpact import muscles as mu
 from runimpact import musculoskeletal as ms
@@ -29,15 +27,6 @@ from runimpact.book import report, scorecard
 from runimpact.studies import tibial_loading as tl
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "book" / f"{tl.CHAPTER}.ipynb"
-
-#: Roles and inline code are not typed numbers: ``{glue:text}`tl.phase` ``, ``{numref}`fig-...` ``,
-#: ```wb.MH09_VIBRATION["thigh"]` ``.
-_ROLE = re.compile(r"\{[\w:-]+\}`[^`]*`")
-_CODE = re.compile(r"`[^`\n]*`")
-#: A directive's option line (``:label: tibial-loading-ex1``).
-_OPTION = re.compile(r"^:[\w-]+:.*$", re.M)
-#: A number standing on its own (not part of ``B13``, ``gait10dof18musc`` or ``10^{-9}``'s exponent).
-_NUMBER = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?![\w])(?!\.\d)")
 
 #: Code lines whose float literal equals one of the paper's numbers by coincidence, with the reason.
 ALLOWED_CODE = {
@@ -83,18 +72,18 @@ def paper_numbers() -> dict[str, str]:
     return out
 
 
+def text_patterns(numbers: dict[str, str]) -> dict[str, list[str]]:
+    """The paper's numbers as prose prints them, standing apart from words (not the 13 of ``B13``);
+    a one-digit number counts only before a % ("Table 4", "(4 + 8 FT)": not the design strain of 4 %)."""
+    return {f"{n} ({where})": [number(n, apart_from_words=True, unit="%" if len(n) == 1 else None)]
+            for n, where in numbers.items()}
+
+
 def typed_in_text(text: str, numbers: dict[str, str]) -> list[str]:
-    """The paper's numbers typed in one Markdown text (a one-digit number counts only before a %)."""
-    t = _OPTION.sub(" ", _CODE.sub(" ", _ROLE.sub(" ", text)))
-    hits = []
-    for m in _NUMBER.finditer(t):
-        n = m.group()
-        if n not in numbers:
-            continue
-        if len(n) == 1 and not re.match(r"\s*%", t[m.end():]):
-            continue                # "Table 4", "(4 + 8 FT)": not the design strain of 4 %
-        hits.append(f"{n} ({numbers[n]}) in ...{t[max(0, m.start() - 40):m.end() + 10]!r}...")
-    return hits
+    """The paper's numbers typed in one Markdown text (roles and directive options stripped):
+    "number (source) in 'text'"."""
+    nb = {"cells": [{"cell_type": "markdown", "source": [text], "metadata": {}}]}
+    return [f"{h.label} in {h.typed!r}" for h in typed(nb, text_patterns(numbers), code=False)]
 
 
 def _code_values(numbers: dict[str, str]) -> dict[float, str]:
@@ -111,26 +100,11 @@ def _code_values(numbers: dict[str, str]) -> dict[float, str]:
 
 def typed_in_code(code: str, numbers: dict[str, str]) -> list[str]:
     """Float literals of one code cell equal to one of the paper's numbers."""
-    values = _code_values(numbers)
-    hits = []
     try:
-        tokens = list(tokenize.generate_tokens(io.StringIO(code).readline))
-    except (tokenize.TokenError, IndentationError, SyntaxError):
-        return [f"cannot tokenise: {code[:60]!r}"]
-    for tok in tokens:
-        if tok.type != tokenize.NUMBER or not re.search(r"[.eE]", tok.string) or "j" in tok.string.lower():
-            continue
-        v = float(tok.string)
-        if v in values and tok.line.split("#")[0].strip() not in ALLOWED_CODE:
-            hits.append(f"{tok.string} ({values[v]}) in {tok.line.strip()!r}")
-    return hits
-
-
-def _texts(cell) -> list[str]:
-    out = ["".join(cell["source"])] if cell["cell_type"] == "markdown" else []
-    opts = cell.get("metadata", {}).get("mystnb", {})
-    out += [opts[k][f] for k, f in (("figure", "caption"), ("image", "alt")) if f in opts.get(k, {})]
-    return out
+        hits = typed_floats(code, _code_values(numbers), allowed_lines=ALLOWED_CODE)
+    except SyntaxError as err:
+        return [str(err)]
+    return [f"{h.typed} ({h.label}) in {h.where!r}" for h in hits]
 
 
 @pytest.fixture(scope="module")
@@ -140,7 +114,7 @@ def numbers():
 
 @pytest.fixture(scope="module")
 def cells():
-    return json.loads(NOTEBOOK.read_text(encoding="utf-8"))["cells"]
+    return load_notebook(NOTEBOOK)["cells"]
 
 
 def test_the_sources_hold_the_numbers_looked_for(numbers):
@@ -152,8 +126,8 @@ def test_the_sources_hold_the_numbers_looked_for(numbers):
 
 
 def test_no_number_of_the_paper_typed_in_the_markdown(cells, numbers):
-    hits = [f"cell {i}: {h}" for i, c in enumerate(cells) for text in _texts(c)
-            for h in typed_in_text(text, numbers)]
+    # prose, exercise statements and solutions, figure captions and alt texts
+    hits = [str(h) for h in typed({"cells": cells}, text_patterns(numbers), code=False)]
     assert not hits, "typed instead of glued:\n" + "\n".join(hits)
 
 
