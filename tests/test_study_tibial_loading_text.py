@@ -1,15 +1,17 @@
 """The tibial-loading chapter reads Miller & Hamill's numbers; it does not type them.
 
 Each number of the paper that the chapter quotes has one source: a published
-result is a row of the targets table (the ``mh09.*`` rows), a model input is a
-constant of the library (:mod:`runimpact.muscles`, :mod:`runimpact.wobbling`,
-:mod:`runimpact.musculoskeletal`) or the study's record of the paper
-(:data:`runimpact.studies.tibial_loading.SUBJECTS`, ``IMPACT_PHASE``,
-``SEC_DESIGN_STRAIN``).  The chapter's Markdown (prose, exercise statements,
-solutions, figure captions and alt texts) pastes them with ``{glue:text}``;
-its code reads them.  These tests scan the committed notebook for any of those
-numbers typed out, with the values taken from the sources themselves, so a
-changed source changes what is looked for.
+result or a set-up value of the paper (the subjects, the impact phase, the SEC's
+design strain) is a row of the targets table (the ``mh09.*`` rows, the set-up
+ones of kind ``input``, read by :mod:`runimpact.studies.tibial_loading`), a
+model constant is a constant of the library (:mod:`runimpact.muscles`,
+:mod:`runimpact.wobbling`, :mod:`runimpact.musculoskeletal`).  The chapter's
+Markdown (prose, exercise statements, solutions, figure captions and alt
+texts) pastes them with ``{glue:text}``; its code and the study module read
+them.  These tests scan the committed notebook and the study module for any of
+those numbers typed out, with the values taken from the sources themselves, so
+a changed source changes what is looked for; and another targets table gives
+the study other set-up values.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import re
 from pathlib import Path
 
 import pytest
-from typed_values import load_notebook, number, typed, typed_floats
+from typed_values import last_json, load_notebook, number, other_targets_table, run_with_targets, typed, typed_floats
 
 from runimpact import muscles as mu
 from runimpact import musculoskeletal as ms
@@ -53,9 +55,9 @@ def paper_numbers() -> dict[str, str]:
     lib = {f"{mu.SEC_K:g}": "mu.SEC_K", f"{mu.SEC_CK:g}": "mu.SEC_CK",
            f"{mu.ECCENTRIC_PLATEAU:g}": "mu.ECCENTRIC_PLATEAU",
            f"{100 * ms.TIBIAL_FRACTION:.0f}": "ms.TIBIAL_FRACTION", f"{ms.TIBIAL_FRACTION:g}": "ms.TIBIAL_FRACTION",
-           f"{1e3 * tl.IMPACT_PHASE:.0f}": "tl.IMPACT_PHASE", f"{tl.IMPACT_PHASE:g}": "tl.IMPACT_PHASE",
-           f"{100 * tl.SEC_DESIGN_STRAIN:g}": "tl.SEC_DESIGN_STRAIN",
-           f"{1 + tl.SEC_DESIGN_STRAIN:g}": "tl.SEC_DESIGN_STRAIN"}
+           # the set-up rows as the study uses them: the phase in s, the stretch 1 + strain
+           f"{scorecard.published(tl.INPUT_IDS['impact_phase']) / 1e3:g}": "target mh09.impact_phase (s)",
+           f"{1 + scorecard.published(tl.INPUT_IDS['sec_strain']) / 100:g}": "target mh09.muscle.sec_strain (1 + strain)"}
     for seg, frac in wb.MH09_WOBBLING_FRACTIONS.items():
         lib[f"{100 * frac:.0f}"] = f"wb.MH09_WOBBLING_FRACTIONS[{seg!r}]"
         if frac != 0.5:             # 0.5 is also the example W and the fallback FT, not only the HAT's share
@@ -64,9 +66,6 @@ def paper_numbers() -> dict[str, str]:
         for d, pair in dirs.items():
             for v in pair:
                 lib[f"{v:g}"] = f"wb.MH09_VIBRATION[{seg!r}][{d!r}]"
-    for s in tl.SUBJECTS:
-        for k in ("mass", "speed", "stature"):
-            lib[f"{getattr(s, k):g}"] = f"tl.SUBJECTS ({s.label}'s {k})"
     for text, where in lib.items():
         out.setdefault(text, where)
     return out
@@ -119,10 +118,17 @@ def cells():
 
 def test_the_sources_hold_the_numbers_looked_for(numbers):
     # the list is read from the sources, and holds the inputs the chapter once typed
-    for text in ("92.08", "0.0258", "16", "34", "46", "58.2", "77.1", "40", "214", "1.000"):
+    for text in ("92.08", "0.0258", "16", "34", "46", "58.2", "77.1", "40", "214", "1.000", "1.04", "0.04"):
         assert text in numbers, text
     assert numbers[f"{mu.SEC_K:g}"] == "mu.SEC_K"
     assert numbers["214"] == "target mh09.shoe.slopes"
+    # the set-up values come from their rows of kind input
+    assert numbers["58.2"] == "target mh09.subject.female.mass"
+    assert numbers["1.84"] == "target mh09.subject.male.height"
+    assert numbers["3.1"] == "target mh09.subject.female.speed"
+    assert numbers["4"] == "target mh09.muscle.sec_strain"
+    assert numbers["1.04"] == "target mh09.muscle.sec_strain (1 + strain)"
+    # (40 is also a result, mh09.female.impact_change: looked for either way)
 
 
 def test_no_number_of_the_paper_typed_in_the_markdown(cells, numbers):
@@ -137,18 +143,41 @@ def test_no_number_of_the_paper_typed_in_the_code(cells, numbers):
     assert not hits, "typed instead of read:\n" + "\n".join(hits)
 
 
-#: The study module's declarations of the paper's inputs: the one place each is typed.
-DECLARATIONS = ("SUBJECTS = (", "SEC_DESIGN_STRAIN = ", "IMPACT_PHASE = ")
-
-
-def test_the_study_types_the_inputs_once(numbers):
+def test_the_study_types_no_input(numbers):
+    # the study reads the paper's set-up from the targets table: none of its numbers is a literal there
     code = Path(tl.__file__).read_text(encoding="utf-8")
-    hits = [h for h in typed_in_code(code, numbers)
-            if not h.split(" in ", 1)[1].strip("'\"").startswith(DECLARATIONS)]
-    assert not hits, "typed outside the declarations:\n" + "\n".join(hits)
-    # each declaration is there once
-    for d in DECLARATIONS:
-        assert len(re.findall(rf"^{re.escape(d)}", code, re.M)) == 1, d
+    hits = typed_in_code(code, numbers)
+    assert not hits, "typed in the study module:\n" + "\n".join(hits)
+
+
+#: Other set-up values for each input row (none of them the paper's).
+OTHER = {"mh09.subject.male.height": "1.9", "mh09.subject.male.mass": "80.5", "mh09.subject.male.speed": "4.2",
+         "mh09.subject.female.height": "1.6", "mh09.subject.female.mass": "55.5",
+         "mh09.subject.female.speed": "3.3", "mh09.impact_phase": "35", "mh09.muscle.sec_strain": "5"}
+
+
+def test_the_study_follows_another_table(tmp_path):
+    """A fresh interpreter importing the study with another table gets other set-up values."""
+    assert set(OTHER) == set(tl.INPUT_IDS.values())
+    code = ("import json\n"
+            "import runimpact.studies.tibial_loading as tl\n"
+            "print(json.dumps([[[s.label, s.mass, s.stature, s.speed] for s in tl.SUBJECTS],\n"
+            "                  tl.IMPACT_PHASE, tl.WINDOWS, tl.SEC_DESIGN_STRAIN, tl.SURROGATE_TEST]))\n")
+    subjects, phase, windows, strain, test = last_json(run_with_targets(other_targets_table(tmp_path, OTHER), code))
+    assert subjects == [["male", 80.5, 1.9, 4.2], ["female", 55.5, 1.6, 3.3]]
+    assert phase == pytest.approx(0.035, rel=1e-15) and strain == pytest.approx(0.05, rel=1e-15)
+    assert windows == pytest.approx([0.025, 0.035, 0.045], rel=1e-12)
+    assert "first 35 ms" in test
+
+
+def test_the_inputs_are_rows_of_kind_input():
+    for tid in tl.INPUT_IDS.values():
+        t = scorecard.target(tid)
+        assert t.kind == scorecard.INPUT and t.source == "miller-hamill-2009", tid
+        assert "not in the shared table" in t.note and "Miller & Hamill (2009)" in t.note, tid
+    assert not scorecard.compute(list(tl.INPUT_IDS.values()))        # read, never scored
+    with pytest.raises(ValueError, match="sex"):
+        tl.paper_subject("other")
 
 
 def test_the_scan_finds_what_the_chapter_once_typed(numbers):
@@ -170,7 +199,12 @@ def test_the_scan_finds_what_the_chapter_once_typed(numbers):
 
 
 def test_the_inputs_are_those_of_the_paper_text():
-    # the study's record of the paper against the words of Methods 2.1/2.3, Appendix B.5 and 2.6
+    # the set-up rows, as the study reads them, against the words of Methods 2.1/2.3, Appendix B.5 and 2.6
+    for tid, quote in {"mh09.subject.male.height": "height 1.84 m", "mh09.subject.male.mass": "mass 77.1 kg",
+                       "mh09.subject.female.height": "1.66 m", "mh09.subject.female.mass": "58.2 kg",
+                       "mh09.subject.male.speed": "male: 4.5 m s-1", "mh09.subject.female.speed": "female: 3.1 m s-1",
+                       "mh09.impact_phase": "(first 40 ms)", "mh09.muscle.sec_strain": "extended by 4% of"}.items():
+        assert quote in scorecard.target(tid).note, tid
     male, female = tl.SUBJECTS
     assert (male.label, male.mass, male.stature, male.speed) == ("male", 77.1, 1.84, 4.5)
     assert (female.label, female.mass, female.stature, female.speed) == ("female", 58.2, 1.66, 3.1)

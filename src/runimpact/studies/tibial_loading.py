@@ -108,7 +108,7 @@ from ..book.report import ComparisonRow
 from ..book.scorecard import Outcome, reproduces
 from ..constants import G
 
-__all__ = ["CHAPTER", "SEC_ID", "WOBBLE_IDS", "SUBJECTS", "Subject", "SEC_DESIGN_STRAIN",
+__all__ = ["CHAPTER", "SEC_ID", "WOBBLE_IDS", "INPUT_IDS", "paper_subject", "SUBJECTS", "Subject", "SEC_DESIGN_STRAIN",
            "sec_force_at_four_percent",
            "subject_wobbling", "wobble_values", "wobble_checks", "wobble_outcome", "sec_check",
            "wobbling_check", "wobble_table", "literal_eccentric_velocity", "comparison",
@@ -152,16 +152,43 @@ class Subject:
     stature: float
 
 
-#: The paper's subjects, the chapter's one record of them: height and body mass from Methods 2.1
-#: ("height 1.84 m, mass 77.1 kg"; "1.66 m, 58.2 kg"), the running speed from 2.3, the subjects'
-#: self-reported 5-km training paces ("male: 4.5 m s-1; female: 3.1 m s-1").  Inputs of the
-#: study, not results: the targets table holds the numbers the study is compared with.
-SUBJECTS = (Subject("male", 77.1, "male", 4.5, 1.84), Subject("female", 58.2, "female", 3.1, 1.66))
+#: Target ids of the paper's set-up values (rows of kind ``input``: read, glued, never scored).
+#: Per subject: height (Methods 2.1) [m], body mass (2.1) [kg], running speed (2.3, the
+#: self-reported 5-km training pace) [m/s]; the impact phase (2.6) [ms]; the SEC design strain
+#: (Appendix B.5) [%].
+INPUT_IDS = {**{(sex, k): f"mh09.subject.{sex}.{k}" for sex in ("male", "female")
+                for k in ("height", "mass", "speed")},
+             "impact_phase": "mh09.impact_phase", "sec_strain": "mh09.muscle.sec_strain"}
 
-#: The SEC strain at which Miller & Hamill's K and C_K were chosen to give F_o [-] (Appendix B.5:
-#: "each muscle model produced Fo when the SEC was extended by 4% of its unloaded length", after
-#: Ettema & Huijing 1989).  An input of ``mh09.muscle.sec``, whose published value is the force.
-SEC_DESIGN_STRAIN = 0.04
+
+def paper_subject(sex: str) -> Subject:
+    """One of the paper's subjects, read from the targets table.
+
+    Parameters
+    ----------
+    sex : str
+        ``"male"`` or ``"female"``.
+
+    Returns
+    -------
+    Subject
+        Labelled ``sex``, with body mass [kg], running speed [m/s] and stature [m]
+        as Miller & Hamill give them (Methods 2.1 and 2.3).
+    """
+    if sex not in ("male", "female"):
+        raise ValueError(f"sex must be 'male' or 'female', not {sex!r}")
+    value = {k: float(_sc.published(INPUT_IDS[sex, k])) for k in ("height", "mass", "speed")}
+    return Subject(sex, value["mass"], sex, value["speed"], value["height"])
+
+
+#: The paper's subjects, read from the targets table (:func:`paper_subject`): inputs of the
+#: study, not results.
+SUBJECTS = (paper_subject("male"), paper_subject("female"))
+
+#: The SEC strain at which Miller & Hamill's K and C_K were chosen to give F_o [-] (Appendix B.5,
+#: after Ettema & Huijing 1989), read from the targets table (printed there in %).  An input of
+#: ``mh09.muscle.sec``, whose published value is the force.
+SEC_DESIGN_STRAIN = float(_sc.published(INPUT_IDS["sec_strain"])) / 100.0
 
 
 def sec_force_at_four_percent(k: float = _mu.SEC_K, ck: float = _mu.SEC_CK) -> float:
@@ -376,9 +403,9 @@ def comparison() -> list[ComparisonRow]:
 # The shoe comparison (sections 2.6 and 3.2): softer / normal / harder heel elements
 # ====================================================================================
 
-#: The impact phase Miller & Hamill analysed [s] (2.6: "only the initial impact phase (first 40 ms)
-#: was analysed").
-IMPACT_PHASE = 0.040
+#: The impact phase Miller & Hamill analysed [s] (2.6: only the initial impact phase was
+#: analysed), read from the targets table (printed there in ms).
+IMPACT_PHASE = float(_sc.published(INPUT_IDS["impact_phase"])) / 1e3
 #: Impact phases [s] over which the chapter checks how the measures and the claim's test depend on
 #: the phase's length (the paper's :data:`IMPACT_PHASE` and 10 ms either side of it).
 WINDOWS = (IMPACT_PHASE - 0.010, IMPACT_PHASE, IMPACT_PHASE + 0.010)
