@@ -1,7 +1,9 @@
 """Cushioning and tibial loading (Miller & Hamill 2009): the chapter's study.
 
 Miller & Hamill (2009) simulated two runners, a man and a woman
-(:data:`SUBJECTS`), with a planar musculoskeletal model: Hill muscles
+(:data:`SUBJECTS`; they, the impact phase and the SEC's design strain are
+read from the targets table's rows of kind ``input``, :data:`INPUT_IDS`),
+with a planar musculoskeletal model: Hill muscles
 (Appendix B), wobbling masses (Appendix A) and three contact elements under
 each foot.  This module computes
 
