@@ -99,6 +99,10 @@ def test_downloads_hold_no_solutions():
         text = json.dumps(nb)
         assert "solution" not in tags and "{solution-start}" not in text, student
         assert "{admonition} Solution" not in text, student
+        # Jupyter does not render glue roles: every value the build glued is pasted.
+        roles = [m for c in nb["cells"] if c["cell_type"] == "markdown"
+                 for m in re.findall(r"\{glue:text\}`[^`]*`", "".join(c["source"]))]
+        assert not roles, (student, roles[:5])
         page = HTML / "book" / (nb_path.stem + ".html")
         if page.is_file():
             assert "Download and run this chapter" in page.read_text(encoding="utf-8"), page
