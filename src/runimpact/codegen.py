@@ -26,7 +26,7 @@ import numba
 import sympy as sm
 from sympy.printing.pycode import PythonCodePrinter
 
-from . import integrate
+from . import integrate, vecmath
 
 __all__ = ["CompiledSystem", "compile_system"]
 
@@ -95,6 +95,15 @@ class _NumbaPrinter(PythonCodePrinter):
     def _print_LogP(self, expr):
         return f"_logp({self._print(expr.args[0])})"
 
+    # The staged (batch) GRF of :func:`generate_batch_source`: the same
+    # branches as ``_logp``/``_powl``, with the logarithm and exponential
+    # taken beforehand for the whole batch (``la``, ``ea``).
+    def _print_LogPV(self, expr):
+        return "_logpv({}, {})".format(*(self._print(a) for a in expr.args))
+
+    def _print_PowLV(self, expr):
+        return "_powlv({}, {}, {}, {})".format(*(self._print(a) for a in expr.args))
+
 
 # Helpers of the generated source (compiled and inlined by Numba; plain
 # Python when the source is executed without Numba).  Only those a source
@@ -131,6 +140,19 @@ def _powl(a, la, b):
     if a > 0.0 and a < math.inf and e < 709.0:
         return math.exp(e)
     return a ** b
+
+
+def _logpv(a, la):
+    return la if a > 0.0 else 0.0
+
+
+def _powlv(a, la, b, ea):
+    if b == 1.0:
+        return a * 1.0
+    e = b * la
+    if a > 0.0 and a < math.inf and e < 709.0:
+        return ea
+    return a ** b
 '''
 
 
@@ -155,6 +177,11 @@ class CompiledSystem:
         Names of the parameter vector entries, in order.
     source : str
         The generated Python source.
+    batch_source : str
+        The generated source of ``grf_batch`` (:func:`generate_batch_source`),
+        which sweeps use for the GRF of a whole output grid.
+    batch_rows : int
+        Rows of the workspace ``grf_batch`` needs.
     """
 
     rhs: object
@@ -166,6 +193,20 @@ class CompiledSystem:
     output_names: list
     param_names: list
     source: str
+    batch_source: str = ""
+    batch_rows: int = 0
+    _batch: object = None
+
+    @property
+    def grf_batch(self):
+        """``grf_batch(Y, p, out, m, W)`` compiled (on first use; see :func:`generate_batch_source`)."""
+        if self._batch is None:
+            namespace = {"_vexp_rows": vecmath.exp_rows, "_vlog_rows": vecmath.log_rows}
+            exec(compile(self.batch_source, "<runimpact generated grf_batch>", "exec"), namespace)
+            jit_helpers(namespace)
+            self._batch = numba.njit(integrate.GRF_BATCH_SIGNATURE, error_model="numpy")(
+                namespace["grf_batch"])
+        return self._batch
 
 
 _CACHE: dict[str, CompiledSystem] = {}
@@ -184,7 +225,8 @@ def evaluate(y, p, outs, deriv):
 """
 
 
-_HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside", "_pow", "_logp", "_powl")
+_HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside", "_pow", "_logp", "_powl", "_logpv",
+                 "_powlv")
 
 
 def helper_source(body: str) -> str:
@@ -277,6 +319,163 @@ def generate_source(system) -> str:
     return "import math\n\n" + helper_source(body) + body
 
 
+class VLog(sm.Function):
+    """log x of every point of a batch, taken in one vector pass (:mod:`runimpact.vecmath`)."""
+
+
+class VExp(sm.Function):
+    """exp x of every point of a batch, taken in one vector pass (:mod:`runimpact.vecmath`)."""
+
+
+class LogPV(sm.Function):
+    """``LogPV(x, VLog(x))``: :class:`LogP` with the logarithm taken beforehand."""
+
+
+class PowLV(sm.Function):
+    """``PowLV(x, l, e, VExp(e l))``: :class:`PowL` with the exponential taken beforehand."""
+
+
+_VECTOR_CALLS = {VLog: "_vlog_rows", VExp: "_vexp_rows"}
+
+
+def _vectorised(expr):
+    """``expr`` with each ``LogP``/``PowL`` written with a batch ``VLog``/``VExp``."""
+    expr = expr.replace(LogP, lambda x: LogPV(x, VLog(x)))
+    return expr.replace(PowL, lambda x, lx, e: PowLV(x, lx, e, VExp(e * lx)))
+
+
+def _staged_body(printer, target, expr, ys, ps, indent="    "):
+    """Loops over the rows ``i < m`` computing ``target[i] = expr``, with vector passes between.
+
+    Every :class:`VLog`/:class:`VExp` of ``expr`` (after common-subexpression
+    elimination) becomes a row of the workspace ``W``: a loop over the
+    points writes its argument there, one call of :mod:`runimpact.vecmath`
+    takes the function of the whole row, and a later loop reads it.  A
+    value's *level* is the number of such passes it waits for; the loop of
+    level L computes the values of level L, storing in ``W`` those a later
+    loop reads.  Each value is computed with the same operations as in
+    ``grf``, so the result differs from ``grf`` only by the vector
+    functions' last-place differences (none with the scalar fallback).
+
+    Returns ``(lines, rows)``: the body and the number of workspace rows.
+    """
+    temps, reduced = sm.cse([expr], symbols=sm.numbered_symbols("_c"), optimizations="basic")
+    calls = {}          # call expression -> (symbol, argument with calls lifted)
+    order = []          # lifted calls in order of definition
+
+    def lift(e):
+        if not isinstance(e, sm.Basic) or not e.args:
+            return e
+        new = e.func(*[lift(a) for a in e.args])
+        if isinstance(new, (VLog, VExp)):
+            if new not in calls:
+                sym = sm.Symbol(f"_v{len(calls)}", real=True)
+                calls[new] = (sym, new.args[0])
+                order.append(new)
+            return calls[new][0]
+        return new
+
+    temps = [(v, lift(e)) for v, e in temps]
+    final = lift(reduced[0])
+    level = {y: 0 for y in ys} | {p: 0 for p in ps}
+
+    def level_of(e):
+        return max((level[s] for s in sm.sympify(e).free_symbols), default=0)
+
+    # Calls are registered while lifting, in dependency order: define
+    # levels by walking temps and calls together.
+    stmts = []          # (level, kind, symbol or None, expression)
+    pending = list(order)
+    for v, e in temps:
+        for c in list(pending):
+            sym, arg = calls[c]
+            if arg.free_symbols <= set(level):
+                level[sym] = level_of(arg) + 1
+                stmts.append((level_of(arg), "arg", sym, arg, type(c)))
+                pending.remove(c)
+        level[v] = level_of(e)
+        stmts.append((level[v], "temp", v, e, None))
+    for c in list(pending):
+        sym, arg = calls[c]
+        level[sym] = level_of(arg) + 1
+        stmts.append((level_of(arg), "arg", sym, arg, type(c)))
+    top = max([level_of(final)] + [lv for lv, *_ in stmts])
+    stmts.append((level_of(final), "out", None, final, None))
+    # Workspace rows: one per call, one per temp read at a later level.
+    uses = {}
+    for lv, kind, sym, e, _ in stmts:
+        for s in sm.sympify(e).free_symbols:
+            uses.setdefault(s, set()).add(lv)
+    rows = {}
+    for c in order:
+        rows[calls[c][0]] = len(rows)
+    for lv, kind, sym, e, _ in stmts:
+        if kind == "temp" and any(u > lv for u in uses.get(sym, ())):
+            rows[sym] = len(rows)
+    lines = []
+    ind2 = indent + "    "
+    for lv in range(top + 1):
+        body = [(k, sym, e, f) for l_, k, sym, e, f in stmts if l_ == lv]
+        if not body:
+            continue
+        used = set()
+        for _, sym, e, _f in body:
+            used |= sm.sympify(e).free_symbols
+        defined = {sym for k, sym, _e, _f in body if k == "temp"}
+        lines.append(f"{indent}for i in range(m):")
+        for j, y in enumerate(ys):
+            if y in used:
+                lines.append(f"{ind2}{y} = Y[i, {j}]")
+        for s in sorted(used - defined - set(ys), key=lambda s: s.name):
+            if s in rows:
+                lines.append(f"{ind2}{s} = W[{rows[s]}, i]")
+        for k, sym, e, f in body:
+            if k == "temp":
+                lines.append(f"{ind2}{sym} = {printer.doprint(e)}")
+                if sym in rows:
+                    lines.append(f"{ind2}W[{rows[sym]}, i] = {sym}")
+            elif k == "arg":
+                lines.append(f"{ind2}W[{rows[sym]}, i] = {printer.doprint(e)}")
+            else:
+                lines.append(f"{ind2}{target} = {printer.doprint(e)}")
+        for c in order:
+            sym, arg = calls[c]
+            if level[sym] == lv + 1:
+                r = rows[sym]
+                lines.append(f"{indent}{_VECTOR_CALLS[type(c)]}(W[{r}], W[{r}], m)")
+    return lines, len(rows)
+
+
+def generate_batch_source(system) -> tuple[str, int]:
+    """Source of ``grf_batch(Y, p, out, m, W)`` for ``system``, and its workspace rows.
+
+    ``grf_batch`` writes the vertical GRF [N] of the states ``Y[i]``
+    (``i < m``) into ``out[i]``: ``grf``'s expression, with its logarithms
+    and exponentials (the shared powers of :func:`_shared_powers`) taken for
+    all rows at once by :mod:`runimpact.vecmath` (see :func:`_staged_body`).
+    ``W`` is a workspace of at least ``rows`` rows and
+    :func:`runimpact.vecmath.padded` ``(m)`` columns.  Without shared powers
+    it is one loop of ``grf``'s expression, the same numbers.
+    """
+    q, u = list(system.q), list(system.u)
+    n = len(q)
+    state = q + u
+    ys = [sm.Symbol(f"_y{i}", real=True) for i in range(2 * n)]
+    ps = [sm.Symbol(f"_p{i}", real=True) for i in range(len(system.params))]
+    rename = dict(zip(state, ys)) | dict(zip(system.params, ps))
+    printer = _NumbaPrinter({"fully_qualified_modules": True, "standard": "python3"})
+    qdd = [sm.sympify(e).xreplace(rename) for e in system.qdd]
+    outs = [sm.sympify(e).xreplace(rename) for e in system.outputs.values()]
+    shared = _shared_powers(qdd + outs)
+    expr = _vectorised(sm.sympify(outs[0]).xreplace(shared))
+    lines, rows = _staged_body(printer, "out[i]", expr, ys, ps)
+    src = ["def grf_batch(Y, p, out, m, W):"]
+    src += [f"    {p} = p[{i}]" for i, p in enumerate(ps)]
+    src += lines
+    body = "\n".join(src) + "\n"
+    return "import math\n\n" + helper_source(body) + body, rows
+
+
 def compile_system(system) -> CompiledSystem:
     """Generate and compile the system's functions (cached by source).
 
@@ -296,6 +495,7 @@ def compile_system(system) -> CompiledSystem:
     key = repr((source, param_names, output_names))
     if key in _CACHE:
         return _CACHE[key]
+    batch_source, batch_rows = generate_batch_source(system)
     namespace: dict = {}
     exec(compile(source, "<runimpact generated rhs>", "exec"), namespace)
     jit_helpers(namespace)
@@ -311,6 +511,8 @@ def compile_system(system) -> CompiledSystem:
         output_names=output_names,
         param_names=param_names,
         source=source,
+        batch_source=batch_source,
+        batch_rows=batch_rows,
     )
     _CACHE[key] = compiled
     return compiled

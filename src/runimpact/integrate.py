@@ -45,7 +45,8 @@ from numba import types
 
 __all__ = ["dopri5", "evaluate", "sweep_measures_serial", "sweep_kernels",
            "measure_run", "curve_measures", "MEASURES", "STATUS_MESSAGES", "RunStatus", "MAX_EVENTS",
-           "PEAK_RESOLUTION", "RHS_SIGNATURE", "GRF_SIGNATURE", "OUTPUTS_SIGNATURE"]
+           "PEAK_RESOLUTION", "RHS_SIGNATURE", "GRF_SIGNATURE", "OUTPUTS_SIGNATURE",
+           "GRF_BATCH_SIGNATURE"]
 
 # The generated functions are compiled with these signatures and passed to
 # the kernels below as first-class function pointers: the kernels are then
@@ -54,6 +55,9 @@ _vec = types.float64[::1]
 RHS_SIGNATURE = types.void(types.float64, _vec, _vec, _vec)
 GRF_SIGNATURE = types.float64(_vec, _vec)
 OUTPUTS_SIGNATURE = types.void(_vec, _vec, _vec)
+#: ``grf_batch(Y, p, out, m, W)`` (:func:`runimpact.codegen.generate_batch_source`).
+GRF_BATCH_SIGNATURE = types.void(types.float64[:, ::1], _vec, _vec, types.int64,
+                                 types.float64[:, ::1])
 _RHS = types.FunctionType(RHS_SIGNATURE)
 _GRF = types.FunctionType(GRF_SIGNATURE)
 _OUT = types.FunctionType(OUTPUTS_SIGNATURE)
@@ -200,18 +204,20 @@ FIRST_ROWS = 1 << 16
 
 _CORE_SIGNATURE = types.Tuple((_vec, _mat, types.int64, types.int64, _vec, _vec, types.int64))(
     _RHS, _GRF, _vec, _vec, types.float64, types.float64, types.float64, types.float64,
-    types.float64, types.int64, types.boolean, types.boolean, _vec, types.int64, _vec, _vec,
+    types.float64, types.int64, types.boolean, types.boolean, _mat, types.int64, _vec, _vec,
     types.int64)
 
 
 @_jit(_CORE_SIGNATURE, error_model="numpy")
 def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at_takeoff,
-                 store, g_out, acc_col, a_out, y_max, rows_cap):
+                 store, y_grid, acc_col, a_out, y_max, rows_cap):
     """The integrator of :func:`dopri5`, storing the states or only what is read from them.
 
     With ``store`` the states on the grid (and the take-off and end rows)
     are returned, as :func:`dopri5` does.  Without it nothing grows: at
-    every grid row ``i`` the GRF goes to ``g_out[i]``, with ``acc_col >= 0``
+    every grid row ``i`` the state goes to ``y_grid[i]`` (which must have a
+    row for every grid instant; the caller computes the GRF of all rows at
+    once, :func:`measure_run`), with ``acc_col >= 0``
     the state derivative ``acc_col`` (``rhs(0, y, p)``, as :func:`evaluate`
     computes it) to ``a_out[i]``, and ``y_max`` receives the largest value
     of each coordinate ``y[:n // 2]`` over the grid rows (the state must be
@@ -250,7 +256,8 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     t_out[0] = 0.0
     y_out[0] = y
     if not store:
-        g_out[0] = grf(y, p)
+        for j in range(n):
+            y_grid[0, j] = y[j]
         if acc_col >= 0:
             rhs(0.0, y, p, d_g)
             a_out[0] = d_g[acc_col]
@@ -436,14 +443,15 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                 if theta > 1.0:
                     theta = 1.0
                 for j in range(n):
-                    y_g[j] = y[j] + theta * (Q[0, j] + theta * (
+                    y_grid[i_out, j] = y[j] + theta * (Q[0, j] + theta * (
                         Q[1, j] + theta * (Q[2, j] + theta * Q[3, j])))
-                g_out[i_out] = grf(y_g, p)
                 if acc_col >= 0:
+                    for j in range(n):
+                        y_g[j] = y_grid[i_out, j]
                     rhs(0.0, y_g, p, d_g)
                     a_out[i_out] = d_g[acc_col]
                 for j in range(n // 2):
-                    y_max[j] = max(y_max[j], y_g[j])
+                    y_max[j] = max(y_max[j], y_grid[i_out, j])
                 i_out += 1
                 next_out = i_out * dt_out
         if full:
@@ -502,9 +510,10 @@ def _dopri5_rows(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     max_rows = max(1024, MAX_OUTPUT_BYTES // (8 * (n + 1)))
     cap = min(n_out, FIRST_ROWS)
     none = np.empty(0)
+    no_rows = np.empty((1, n))
     while True:
         res = _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps,
-                           stop_at_takeoff, True, none, -1, none, y_max, cap)
+                           stop_at_takeoff, True, no_rows, -1, none, y_max, cap)
         if res[2] != _MORE_ROWS:
             return res
         cap = max(cap + 2, min(4 * cap, n_out, max_rows))
@@ -912,21 +921,27 @@ def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, thres
         out[_LRMEAN] = (f[ip] - f[0]) / (t[ip] - t[0])
 
 
+_GRFB = types.FunctionType(GRF_BATCH_SIGNATURE)
+
 _RUN_SIGNATURE = types.void(
-    _RHS, _GRF, _vec, _vec, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
+    _RHS, _GRF, _GRFB, _vec, _vec, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
     types.boolean, _mat, _vec, _i64, _vec, types.boolean, _f64, _f64, _f64,
-    _vec, _vec, types.int64[::1], _i64)
+    _vec, _vec, types.int64[::1], _i64, _mat, _mat)
 
 
-def measure_run(rhs, grf, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
-                keep_states, s_out, g, acc_col, a, simulated, min_prominence, max_time,
-                threshold, y_max, out, info, r):
+def measure_run(rhs, grf, grf_batch, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
+                stop, keep_states, s_out, g, acc_col, a, simulated, min_prominence, max_time,
+                threshold, y_max, out, info, r, y_grid, work):
     """One run of :func:`sweep_measures_serial`: integrate, fill the grid rows, measure.
 
     ``g`` (and ``a`` when ``acc_col >= 0``) receive the GRF [N] (and the
     state derivative ``acc_col``) on the grid, ``s_out`` the states when
     ``keep_states``; ``info[3 r: 3 r + 3]`` the number of grid rows, the
-    status and the right-hand-side evaluations.
+    status and the right-hand-side evaluations.  The GRF of all grid rows
+    is computed at once by ``grf_batch``
+    (:func:`runimpact.codegen.generate_batch_source`) from the states, kept
+    in ``y_grid`` (a row per grid instant) when they are not kept in
+    ``s_out``; ``work`` is ``grf_batch``'s workspace.
     """
     n = y0.shape[0]
     for j in range(n):
@@ -939,8 +954,8 @@ def measure_run(rhs, grf, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps
         if m > 1 and abs(tt[m - 1] - (m - 1) * dt) > 1e-9 * dt:
             m -= 1
         d = np.empty(n)
+        grf_batch(yy, p, g, m, work)
         for i in range(m):
-            g[i] = grf(yy[i], p)
             if acc_col >= 0:
                 rhs(0.0, yy[i], p, d)
                 a[i] = d[acc_col]
@@ -950,9 +965,10 @@ def measure_run(rhs, grf, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps
                 y_max[j] = max(y_max[j], yy[i, j])
     else:
         _, _, st, nf, _, peak, m = _dopri5_core(
-            rhs, grf, y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop, False, g, acc_col,
-            a, y_max, 1)
+            rhs, grf, y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop, False, y_grid,
+            acc_col, a, y_max, 1)
         m = min(m, g.shape[0])
+        grf_batch(y_grid, p, g, m, work)
     f_max = 0.0
     for i in range(m):
         if g[i] > f_max:
@@ -971,44 +987,56 @@ def measure_run(rhs, grf, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps
 
 
 _SWEEP_MEASURES_SIGNATURE = types.void(
-    _RHS, _GRF, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
+    _RHS, _GRF, _GRFB, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
     types.boolean, types.boolean, types.float64[:, :, ::1], _mat, _i64, types.boolean, _f64,
-    _f64, _f64, _mat, _mat, types.int64[::1])
+    _f64, _f64, _mat, _mat, types.int64[::1], _mat)
 
 
-_ROW_SIGNATURE = types.void(_i64, *_SWEEP_MEASURES_SIGNATURE.args)
+_ROW_SIGNATURE = types.void(_i64, *_SWEEP_MEASURES_SIGNATURE.args, _vec, _vec, _mat, _mat)
 
 
-def _measure_row(r, rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
-                 keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
-                 max_time, threshold, Y_max, M_out, info):
+def _measure_row(r, rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
+                 stop, keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
+                 max_time, threshold, Y_max, M_out, info, work, g_scratch, a, s_scratch, y_grid):
     """Run ``r`` of :func:`sweep_measures_serial` (scratch rows for what is not kept)."""
-    n_grid = t_grid.shape[0]
-    g = G_out[r] if keep_grf else np.full(n_grid, np.nan)
-    a = np.empty(n_grid if acc_col >= 0 else 1)
-    s = S_out[r] if keep_states else np.empty((1, 1))
-    measure_run(rhs, grf, Y0[r], P[r], t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
-                keep_states, s, g, acc_col, a, simulated, min_prominence, max_time, threshold,
-                Y_max[r], M_out[r], info, r)
+    g = G_out[r] if keep_grf else g_scratch
+    s = S_out[r] if keep_states else s_scratch
+    measure_run(rhs, grf, grf_batch, Y0[r], P[r], t_grid, t_end, dt, rtol, atol, h_max,
+                max_steps, stop, keep_states, s, g, acc_col, a, simulated, min_prominence,
+                max_time, threshold, Y_max[r], M_out[r], info, r, y_grid, work)
 
 
-def sweep_measures_serial(rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
-                          stop, keep_grf, keep_states, S_out, G_out, acc_col, simulated,
-                          min_prominence, max_time, threshold, Y_max, M_out, info):
+def sweep_measures_serial(rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol, h_max,
+                          max_steps, stop, keep_grf, keep_states, S_out, G_out, acc_col,
+                          simulated, min_prominence, max_time, threshold, Y_max, M_out, info,
+                          work):
     """:func:`measure_run` for every row of ``Y0``/``P``, on the calling thread (no GIL).
 
     The GRF rows go to ``G_out`` when ``keep_grf`` (else to a scratch row),
     the states to ``S_out`` when ``keep_states``, the measures
     (:data:`MEASURES`) to ``M_out``, the largest coordinates on the grid
     to ``Y_max`` (its velocity columns are ``-inf``), and to ``info`` (3
-    per run) the rows, status and evaluations.  Runs are independent: :func:`runimpact.sweep` gives
+    per run) the rows, status and evaluations.  ``work`` is the workspace
+    of ``grf_batch`` (its rows, and :func:`runimpact.vecmath.padded` of the
+    grid's length as columns), used by this thread's runs one after the
+    other.  Runs are independent: :func:`runimpact.sweep` gives
     chunks of them to threads (or to an executor's workers), each thread
     calling this kernel on its own rows.
     """
+    n_grid = t_grid.shape[0]
+    n = Y0.shape[1]
+    # Scratch rows, allocated once for the chunk (a run's grid states are
+    # 3,001 x n numbers for 0.3 s at 0.1 ms: allocating them per run costs
+    # page faults).  A run writes every row it reads.
+    g_scratch = np.full(n_grid, np.nan)
+    a = np.empty(n_grid if acc_col >= 0 else 1)
+    s_scratch = np.empty((1, 1))
+    y_grid = np.empty((1, n) if keep_states else (n_grid, n))
     for r in range(Y0.shape[0]):
-        _measure_row(r, rhs, grf, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps, stop,
-                     keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
-                     max_time, threshold, Y_max, M_out, info)
+        _measure_row(r, rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol, h_max,
+                     max_steps, stop, keep_grf, keep_states, S_out, G_out, acc_col, simulated,
+                     min_prominence, max_time, threshold, Y_max, M_out, info, work, g_scratch, a,
+                     s_scratch, y_grid)
 
 
 # The sweep kernels are compiled (or loaded from Numba's disk cache) on first

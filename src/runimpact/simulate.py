@@ -38,7 +38,7 @@ import numpy as np
 
 from .codegen import compile_system
 from .constants import G
-from . import integrate
+from . import integrate, vecmath
 from .integrate import MEASURES, PEAK_RESOLUTION, STATUS_MESSAGES, RunStatus
 
 __all__ = ["SimulationError", "SimulationResult", "SweepResult", "PhysicsWarning", "simulate",
@@ -553,12 +553,15 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
     """Runs ``Y0``/``P`` of a sweep on the calling thread, into the given arrays.
 
     :func:`runimpact.integrate.sweep_measures_serial` called from Python
-    with the system's compiled ``rhs`` and ``grf`` (converting them to
-    function pointers costs tens of microseconds, once per chunk; there is
-    no per-model wrapper to compile).  The kernel releases the GIL.
+    with the system's compiled ``rhs``, ``grf`` and ``grf_batch``
+    (converting them to function pointers costs tens of microseconds, once
+    per chunk; there is no per-model wrapper to compile), and a workspace
+    for ``grf_batch``.  The kernel releases the GIL.
     """
+    work = np.ones((max(1, c.batch_rows), vecmath.padded(run["n_grid"])))
     integrate.sweep_kernels()["sweep_measures_serial"](
-        c.rhs, c.grf, Y0, P, *run["args"][:10], S, G, *run["args"][10:], Y_max, M, info)
+        c.rhs, c.grf, c.grf_batch, Y0, P, *run["args"][:10], S, G, *run["args"][10:], Y_max, M,
+        info, work)
 
 
 def _run_chunk(model, Y0, P, run):

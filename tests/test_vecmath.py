@@ -1,0 +1,194 @@
+"""Tests of the vector exp/log rows and of the staged (batch) GRF that sweeps use.
+
+Known answers:
+
+- ``vecmath.exp_rows``/``log_rows`` against ``math.exp``/``math.log``: within
+  4 units in the last place for finite results, the same special values
+  (0, infinities, NaN) exactly, and each number's result independent of its
+  position in the row;
+- with the scalar fallback (``RUNIMPACT_VECTOR_MATH=scalar``, in a child
+  process) the functions, every catalogue model's ``grf_batch`` and a
+  sweep's GRF are the scalar code's numbers, bit for bit;
+- every catalogue model's ``grf_batch`` against its ``grf`` on random states
+  and on the edge cases of contact (x = 0, x < 0, NaN, infinities): the same
+  numbers to 1e-13 of the largest force of the sample, bit for bit for the
+  models whose laws have no shared powers, and the same NaN/zero pattern;
+- the staged source of Liu & Nigg's law takes one vector ``log`` and two
+  vector ``exp`` passes (the costs the module docstring counts).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import textwrap
+
+import numba
+import numpy as np
+import pytest
+
+import runimpact as ri
+from runimpact import vecmath
+from runimpact.catalogue import catalogue
+from runimpact.simulate import compiled
+
+
+@numba.njit
+def _exp(x, out, m):
+    vecmath.exp_rows(x, out, m)
+
+
+@numba.njit
+def _log(x, out, m):
+    vecmath.log_rows(x, out, m)
+
+
+def _padded(values):
+    x = np.ones(vecmath.padded(len(values)))
+    x[:len(values)] = values
+    return x
+
+
+SPECIAL = [0.0, -0.0, 1.0, -1.0, math.inf, -math.inf, math.nan, 5e-324, 2.2e-308, 1e-300,
+           1e300, 709.0, 709.8, 710.0, -745.0, -746.0, 1e-17, -1e-17]
+
+
+def _ulps(a, b):
+    """|a - b| in units of the last place of b (0 where both are the same non-finite value)."""
+    same = (a == b) | (np.isnan(a) & np.isnan(b))
+    d = np.where(same, 0.0, np.abs(a - b) / np.spacing(np.abs(np.where(same, 1.0, b))))
+    return d
+
+
+@pytest.mark.parametrize("which", ["exp", "log"])
+def test_rows_agree_with_math_to_a_few_units_in_the_last_place(which):
+    rng = np.random.default_rng(3)
+    if which == "exp":
+        values = np.r_[rng.uniform(-20, 20, 2000), rng.uniform(-745, 709, 500), SPECIAL]
+        f, ref = _exp, np.exp
+    else:
+        values = np.r_[rng.uniform(0, 2, 2000), 10.0 ** rng.uniform(-300, 300, 500), SPECIAL]
+        f, ref = _log, np.log
+    x = _padded(values)
+    out = np.full_like(x, -7.0)
+    f(x, out, len(values))
+    with np.errstate(all="ignore"):
+        want = ref(values)
+    got = out[:len(values)]
+    finite = np.isfinite(want)
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    assert np.array_equal(got[~finite & ~np.isnan(want)], want[~finite & ~np.isnan(want)])
+    assert _ulps(got[finite], want[finite]).max() <= 4, vecmath.BACKEND
+    # The same number gives the same result wherever it stands in a row.
+    for shift in (1, 3, 5):
+        y = _padded(np.r_[np.full(shift, 0.5), values])
+        o = np.empty_like(y)
+        f(y, o, len(values) + shift)
+        assert np.array_equal(o[shift:shift + len(values)], got, equal_nan=True)
+    # In place (out is x) is the same.
+    f(x, x, len(values))
+    assert np.array_equal(x[:len(values)], got, equal_nan=True)
+
+
+def test_padded_rounds_up_to_the_width():
+    w = vecmath.WIDTH
+    assert [vecmath.padded(m) for m in (0, 1, w, w + 1)] == [0, w, w, 2 * w]
+    assert vecmath.BACKEND == "scalar" or vecmath.BACKEND.startswith("libmvec")
+
+
+def _states(n_q, rng, n_random=400):
+    q = rng.uniform(-0.02, 0.05, (n_random, n_q))
+    u = rng.uniform(-2.0, 2.0, (n_random, n_q))
+    rows = [np.hstack([q, u])]
+    for x, v in [(0.0, 0.5), (0.0, 0.0), (-0.0, -0.5), (-0.01, 0.5), (0.01, -0.9), (0.03, 0.0),
+                 (math.nan, 0.5), (0.01, math.nan), (math.inf, 0.1), (-math.inf, 0.1),
+                 (1e-300, 1.0), (5e-324, 0.2), (1e3, 1.0)]:
+        rows.append(np.r_[np.full(n_q, x), np.full(n_q, v)][None, :])
+    return np.ascontiguousarray(np.vstack(rows))
+
+
+@pytest.mark.parametrize("name", catalogue())
+def test_grf_batch_equals_grf_for_every_catalogue_model(name):
+    model = ri.model(name)
+    c = compiled(model)
+    p = np.array([model.params[k] for k in c.param_names], dtype=float)
+    Y = _states(c.n_state // 2, np.random.default_rng(11))
+    m = Y.shape[0]
+    work = np.full((max(1, c.batch_rows), vecmath.padded(m)), 1.0)
+    got = np.full(m, -1.0)
+    c.grf_batch(Y, p, got, m, work)
+    want = np.array([c.grf(Y[i], p) for i in range(m)])
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    assert np.array_equal(got == 0.0, want == 0.0)
+    assert np.array_equal(np.isinf(got), np.isinf(want))
+    ok = np.isfinite(want)
+    scale = max(1.0, np.max(np.abs(want[ok])))
+    assert np.max(np.abs(got[ok] - want[ok])) <= 1e-13 * scale
+    if c.batch_rows == 0 or vecmath.WIDTH == 1:
+        assert np.array_equal(got, want, equal_nan=True)     # the same operations, bit for bit
+    # Rows beyond m are left alone.
+    short = np.full(m, -1.0)
+    c.grf_batch(Y, p, short, m - 3, work)
+    assert np.all(short[m - 3:] == -1.0)
+    assert np.array_equal(short[:m - 3], got[:m - 3], equal_nan=True)
+
+
+def test_liu_nigg_batch_takes_one_log_and_two_exp_passes():
+    c = compiled(ri.model("liu-nigg"))
+    assert c.batch_rows >= 3
+    assert c.batch_source.count("_vlog_rows(") == 1
+    assert c.batch_source.count("_vexp_rows(") == 2
+    assert c.batch_source.count("for i in range(m):") == 3
+    # A model without shared powers is one loop and no vector pass.
+    one = compiled(ri.model("hopping-1d"))
+    assert one.batch_rows == 0 and "_v" not in one.batch_source
+    assert one.batch_source.count("for i in range(m):") == 1
+
+
+_SCALAR_CHILD = textwrap.dedent("""
+    import math
+    import numpy as np
+    import numba
+    import runimpact as ri
+    from runimpact import vecmath
+    from runimpact.catalogue import catalogue
+    from runimpact.simulate import compiled
+    assert vecmath.WIDTH == 1 and vecmath.BACKEND == "scalar", vecmath.BACKEND
+
+    @numba.njit
+    def e(x, o, m):
+        vecmath.exp_rows(x, o, m)
+
+    x = np.linspace(-30, 30, 101)
+    o = np.empty_like(x)
+    e(x, o, 101)
+    assert all(o[i] == math.exp(x[i]) for i in range(101))
+    rng = np.random.default_rng(5)
+    for name in catalogue():
+        model = ri.model(name)
+        c = compiled(model)
+        p = np.array([model.params[k] for k in c.param_names], dtype=float)
+        n = c.n_state // 2
+        Y = np.ascontiguousarray(np.hstack([rng.uniform(-0.02, 0.05, (300, n)),
+                                            rng.uniform(-2, 2, (300, n))]))
+        w = np.ones((max(1, c.batch_rows), 300))
+        g = np.empty(300)
+        c.grf_batch(Y, p, g, 300, w)
+        assert np.array_equal(g, [c.grf(Y[i], p) for i in range(300)], equal_nan=True), name
+    ln = ri.model("liu-nigg", shoe="hard", v0=0.6)
+    sw = ri.sweep(ln, {"k1": [4e3, 6e3, 9e3], "c1": [200.0, 300.0, 800.0]}, 0.3)
+    for i, (k1, c1) in enumerate([(4e3, 200.0), (6e3, 300.0), (9e3, 800.0)]):
+        r = ri.simulate(ln, 0.3, params={"k1": k1, "c1": c1})
+        assert np.array_equal(sw.grf[i, :r.t.size], r.grf), i
+    print("scalar fallback: same bits")
+""")
+
+
+def test_scalar_fallback_gives_the_scalar_codes_numbers_bit_for_bit():
+    env = dict(os.environ, RUNIMPACT_VECTOR_MATH="scalar")
+    res = subprocess.run([sys.executable, "-c", _SCALAR_CHILD], env=env, capture_output=True,
+                         text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "scalar fallback: same bits" in res.stdout
