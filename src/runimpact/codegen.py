@@ -152,7 +152,11 @@ def _powlv(a, la, b, ea):
     e = b * la
     if a > 0.0 and a < math.inf and e < 709.0:
         return ea
-    return a ** b
+    return _pow_call(a, b)
+
+
+def _powv(a, b):
+    return a * 1.0 if b == 1.0 else _pow_call(a, b)
 '''
 
 
@@ -182,6 +186,11 @@ class CompiledSystem:
         which sweeps use for the GRF of a whole output grid.
     batch_rows : int
         Rows of the workspace ``grf_batch`` needs.
+    lanes_source : str
+        The generated source of ``rhs_lanes`` (:func:`generate_lanes_source`),
+        with which sweeps integrate several runs at once.
+    lanes_rows : int
+        Rows of the workspace ``rhs_lanes`` needs.
     """
 
     rhs: object
@@ -195,18 +204,35 @@ class CompiledSystem:
     source: str
     batch_source: str = ""
     batch_rows: int = 0
+    lanes_source: str = ""
+    lanes_rows: int = 0
     _batch: object = None
+    _lanes: object = None
 
     @property
     def grf_batch(self):
         """``grf_batch(Y, p, out, m, W)`` compiled (on first use; see :func:`generate_batch_source`)."""
         if self._batch is None:
-            namespace = {"_vexp_rows": vecmath.exp_rows, "_vlog_rows": vecmath.log_rows}
-            exec(compile(self.batch_source, "<runimpact generated grf_batch>", "exec"), namespace)
-            jit_helpers(namespace)
-            self._batch = numba.njit(integrate.GRF_BATCH_SIGNATURE, error_model="numpy")(
-                namespace["grf_batch"])
+            self._batch = _compile_staged(self.batch_source, "grf_batch",
+                                          integrate.GRF_BATCH_SIGNATURE)
         return self._batch
+
+    @property
+    def rhs_lanes(self):
+        """``rhs_lanes(t, Y, P, DY, m, W)`` compiled (on first use; see :func:`generate_lanes_source`)."""
+        if self._lanes is None:
+            self._lanes = _compile_staged(self.lanes_source, "rhs_lanes",
+                                          integrate.RHS_LANES_SIGNATURE)
+        return self._lanes
+
+
+def _compile_staged(source, name, signature):
+    """Compile the function ``name`` of a staged source (:func:`_staged_body`)."""
+    namespace = {"_vexp_rows": vecmath.exp_rows, "_vlog_rows": vecmath.log_rows,
+                 "_pow_call": vecmath.pow_call}
+    exec(compile(source, f"<runimpact generated {name}>", "exec"), namespace)
+    jit_helpers(namespace)
+    return numba.njit(signature, error_model="numpy")(namespace[name])
 
 
 _CACHE: dict[str, CompiledSystem] = {}
@@ -226,7 +252,7 @@ def evaluate(y, p, outs, deriv):
 
 
 _HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside", "_pow", "_logp", "_powl", "_logpv",
-                 "_powlv")
+                 "_powlv", "_powv")
 
 
 def helper_source(body: str) -> str:
@@ -344,22 +370,27 @@ def _vectorised(expr):
     return expr.replace(PowL, lambda x, lx, e: PowLV(x, lx, e, VExp(e * lx)))
 
 
-def _staged_body(printer, target, expr, ys, ps, indent="    "):
-    """Loops over the rows ``i < m`` computing ``target[i] = expr``, with vector passes between.
+def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "):
+    """Loops over the rows ``i < m`` computing ``targets[k] = exprs[k]``, with vector passes between.
 
-    Every :class:`VLog`/:class:`VExp` of ``expr`` (after common-subexpression
+    Every :class:`VLog`/:class:`VExp` of ``exprs`` (after common-subexpression
     elimination) becomes a row of the workspace ``W``: a loop over the
-    points writes its argument there, one call of :mod:`runimpact.vecmath`
+    rows writes its argument there, one call of :mod:`runimpact.vecmath`
     takes the function of the whole row, and a later loop reads it.  A
     value's *level* is the number of such passes it waits for; the loop of
     level L computes the values of level L, storing in ``W`` those a later
-    loop reads.  Each value is computed with the same operations as in
-    ``grf``, so the result differs from ``grf`` only by the vector
+    loop reads.  Each value is computed with the same operations as in the
+    scalar functions, so the results differ from theirs only by the vector
     functions' last-place differences (none with the scalar fallback).
 
-    Returns ``(lines, rows)``: the body and the number of workspace rows.
+    ``y_at(j)`` is the text of state ``j`` of row ``i`` (``"Y[i, 3]"``);
+    ``p_at(k)``, if given, that of parameter ``k`` of row ``i`` (parameters
+    per row), else the parameters are scalars the caller loads.  Targets may
+    use ``i``.  Returns ``(lines, rows)``: the body and the number of
+    workspace rows.
     """
-    temps, reduced = sm.cse([expr], symbols=sm.numbered_symbols("_c"), optimizations="basic")
+    temps, reduced = sm.cse(list(exprs), symbols=sm.numbered_symbols("_c"),
+                            optimizations="basic")
     calls = {}          # call expression -> (symbol, argument with calls lifted)
     order = []          # lifted calls in order of definition
 
@@ -376,60 +407,64 @@ def _staged_body(printer, target, expr, ys, ps, indent="    "):
         return new
 
     temps = [(v, lift(e)) for v, e in temps]
-    final = lift(reduced[0])
+    finals = [lift(e) for e in reduced]
     level = {y: 0 for y in ys} | {p: 0 for p in ps}
 
     def level_of(e):
         return max((level[s] for s in sm.sympify(e).free_symbols), default=0)
 
-    # Calls are registered while lifting, in dependency order: define
-    # levels by walking temps and calls together.
-    stmts = []          # (level, kind, symbol or None, expression)
+    # Calls are registered while lifting, in dependency order: a call's
+    # level is set once its argument's symbols are all defined.
+    stmts = []          # (level, kind, symbol or target, expression)
     pending = list(order)
-    for v, e in temps:
+
+    def register(force=False):
         for c in list(pending):
             sym, arg = calls[c]
-            if arg.free_symbols <= set(level):
+            if force or arg.free_symbols <= set(level):
                 level[sym] = level_of(arg) + 1
-                stmts.append((level_of(arg), "arg", sym, arg, type(c)))
+                stmts.append((level_of(arg), "arg", sym, arg))
                 pending.remove(c)
+
+    for v, e in temps:
+        register()
         level[v] = level_of(e)
-        stmts.append((level[v], "temp", v, e, None))
-    for c in list(pending):
-        sym, arg = calls[c]
-        level[sym] = level_of(arg) + 1
-        stmts.append((level_of(arg), "arg", sym, arg, type(c)))
-    top = max([level_of(final)] + [lv for lv, *_ in stmts])
-    stmts.append((level_of(final), "out", None, final, None))
+        stmts.append((level[v], "temp", v, e))
+    register()
+    for tgt, e in zip(targets, finals):
+        stmts.append((level_of(e), "out", tgt, e))
+    top = max(lv for lv, *_ in stmts)
     # Workspace rows: one per call, one per temp read at a later level.
     uses = {}
-    for lv, kind, sym, e, _ in stmts:
-        for s in sm.sympify(e).free_symbols:
-            uses.setdefault(s, set()).add(lv)
-    rows = {}
-    for c in order:
-        rows[calls[c][0]] = len(rows)
-    for lv, kind, sym, e, _ in stmts:
+    for lv, kind, sym, e in stmts:
+        for x in sm.sympify(e).free_symbols:
+            uses.setdefault(x, set()).add(lv)
+    rows = {calls[c][0]: k for k, c in enumerate(order)}
+    for lv, kind, sym, e in stmts:
         if kind == "temp" and any(u > lv for u in uses.get(sym, ())):
             rows[sym] = len(rows)
+    per_row = list(ys) + (list(ps) if p_at is not None else [])
+    at = {y: y_at(j) for j, y in enumerate(ys)}
+    if p_at is not None:
+        at |= {p: p_at(k) for k, p in enumerate(ps)}
     lines = []
     ind2 = indent + "    "
     for lv in range(top + 1):
-        body = [(k, sym, e, f) for l_, k, sym, e, f in stmts if l_ == lv]
+        body = [(k, sym, e) for l_, k, sym, e in stmts if l_ == lv]
         if not body:
             continue
         used = set()
-        for _, sym, e, _f in body:
+        for _, sym, e in body:
             used |= sm.sympify(e).free_symbols
-        defined = {sym for k, sym, _e, _f in body if k == "temp"}
+        defined = {sym for k, sym, _e in body if k == "temp"}
         lines.append(f"{indent}for i in range(m):")
-        for j, y in enumerate(ys):
-            if y in used:
-                lines.append(f"{ind2}{y} = Y[i, {j}]")
-        for s in sorted(used - defined - set(ys), key=lambda s: s.name):
-            if s in rows:
-                lines.append(f"{ind2}{s} = W[{rows[s]}, i]")
-        for k, sym, e, f in body:
+        for x in per_row:
+            if x in used:
+                lines.append(f"{ind2}{x} = {at[x]}")
+        for x in sorted(used - defined - set(per_row), key=lambda x: x.name):
+            if x in rows:
+                lines.append(f"{ind2}{x} = W[{rows[x]}, i]")
+        for k, sym, e in body:
             if k == "temp":
                 lines.append(f"{ind2}{sym} = {printer.doprint(e)}")
                 if sym in rows:
@@ -437,13 +472,35 @@ def _staged_body(printer, target, expr, ys, ps, indent="    "):
             elif k == "arg":
                 lines.append(f"{ind2}W[{rows[sym]}, i] = {printer.doprint(e)}")
             else:
-                lines.append(f"{ind2}{target} = {printer.doprint(e)}")
+                lines.append(f"{ind2}{sym} = {printer.doprint(e)}")
         for c in order:
             sym, arg = calls[c]
             if level[sym] == lv + 1:
                 r = rows[sym]
                 lines.append(f"{indent}{_VECTOR_CALLS[type(c)]}(W[{r}], W[{r}], m)")
     return lines, len(rows)
+
+
+class _StagedPrinter(_NumbaPrinter):
+    """The printer of staged sources: a parameter power is ``_powv`` (see ``_powlv``)."""
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.exp.is_Number:
+            return super()._print_Pow(expr, rational=rational)
+        return f"_powv({self._print(expr.base)}, {self._print(expr.exp)})"
+
+
+def _batch_symbols(system):
+    q, u = list(system.q), list(system.u)
+    n = len(q)
+    ys = [sm.Symbol(f"_y{i}", real=True) for i in range(2 * n)]
+    ps = [sm.Symbol(f"_p{i}", real=True) for i in range(len(system.params))]
+    rename = dict(zip(q + u, ys)) | dict(zip(system.params, ps))
+    printer = _StagedPrinter({"fully_qualified_modules": True, "standard": "python3"})
+    qdd = [sm.sympify(e).xreplace(rename) for e in system.qdd]
+    outs = [sm.sympify(e).xreplace(rename) for e in system.outputs.values()]
+    shared = _shared_powers(qdd + outs)
+    return n, ys, ps, printer, qdd, outs, shared
 
 
 def generate_batch_source(system) -> tuple[str, int]:
@@ -457,20 +514,33 @@ def generate_batch_source(system) -> tuple[str, int]:
     :func:`runimpact.vecmath.padded` ``(m)`` columns.  Without shared powers
     it is one loop of ``grf``'s expression, the same numbers.
     """
-    q, u = list(system.q), list(system.u)
-    n = len(q)
-    state = q + u
-    ys = [sm.Symbol(f"_y{i}", real=True) for i in range(2 * n)]
-    ps = [sm.Symbol(f"_p{i}", real=True) for i in range(len(system.params))]
-    rename = dict(zip(state, ys)) | dict(zip(system.params, ps))
-    printer = _NumbaPrinter({"fully_qualified_modules": True, "standard": "python3"})
-    qdd = [sm.sympify(e).xreplace(rename) for e in system.qdd]
-    outs = [sm.sympify(e).xreplace(rename) for e in system.outputs.values()]
-    shared = _shared_powers(qdd + outs)
+    n, ys, ps, printer, qdd, outs, shared = _batch_symbols(system)
     expr = _vectorised(sm.sympify(outs[0]).xreplace(shared))
-    lines, rows = _staged_body(printer, "out[i]", expr, ys, ps)
+    lines, rows = _staged_body(printer, ["out[i]"], [expr], ys, ps, lambda j: f"Y[i, {j}]")
     src = ["def grf_batch(Y, p, out, m, W):"]
     src += [f"    {p} = p[{i}]" for i, p in enumerate(ps)]
+    src += lines
+    body = "\n".join(src) + "\n"
+    return "import math\n\n" + helper_source(body) + body, rows
+
+
+def generate_lanes_source(system) -> tuple[str, int]:
+    """Source of ``rhs_lanes(t, Y, P, DY, m, W)`` for ``system``, and its workspace rows.
+
+    ``rhs`` for ``m`` runs at once, one per *lane*: state ``j`` of lane
+    ``i`` is ``Y[j, i]``, parameter ``k`` is ``P[k, i]``, and the derivative
+    goes to ``DY[j, i]`` (``t[i]`` is the lane's time, unused by these
+    time-independent models).  Lanes are the fastest index so that each
+    loop runs over contiguous numbers.  The logarithms and exponentials of
+    all lanes are taken at once as in :func:`generate_batch_source`;
+    otherwise every derivative is computed with ``rhs``'s operations.
+    """
+    n, ys, ps, printer, qdd, outs, shared = _batch_symbols(system)
+    exprs = [_vectorised(e.xreplace(shared)) for e in qdd]
+    lines, rows = _staged_body(printer, [f"DY[{n + k}, i]" for k in range(n)], exprs, ys, ps,
+                               lambda j: f"Y[{j}, i]", lambda k: f"P[{k}, i]")
+    src = ["def rhs_lanes(t, Y, P, DY, m, W):"]
+    src += ["    for i in range(m):"] + [f"        DY[{k}, i] = Y[{n + k}, i]" for k in range(n)]
     src += lines
     body = "\n".join(src) + "\n"
     return "import math\n\n" + helper_source(body) + body, rows
@@ -496,6 +566,7 @@ def compile_system(system) -> CompiledSystem:
     if key in _CACHE:
         return _CACHE[key]
     batch_source, batch_rows = generate_batch_source(system)
+    lanes_source, lanes_rows = generate_lanes_source(system)
     namespace: dict = {}
     exec(compile(source, "<runimpact generated rhs>", "exec"), namespace)
     jit_helpers(namespace)
@@ -513,6 +584,8 @@ def compile_system(system) -> CompiledSystem:
         source=source,
         batch_source=batch_source,
         batch_rows=batch_rows,
+        lanes_source=lanes_source,
+        lanes_rows=lanes_rows,
     )
     _CACHE[key] = compiled
     return compiled

@@ -46,7 +46,7 @@ from numba import types
 __all__ = ["dopri5", "evaluate", "sweep_measures_serial", "sweep_kernels",
            "measure_run", "curve_measures", "MEASURES", "STATUS_MESSAGES", "RunStatus", "MAX_EVENTS",
            "PEAK_RESOLUTION", "RHS_SIGNATURE", "GRF_SIGNATURE", "OUTPUTS_SIGNATURE",
-           "GRF_BATCH_SIGNATURE"]
+           "GRF_BATCH_SIGNATURE", "RHS_LANES_SIGNATURE"]
 
 # The generated functions are compiled with these signatures and passed to
 # the kernels below as first-class function pointers: the kernels are then
@@ -58,6 +58,9 @@ OUTPUTS_SIGNATURE = types.void(_vec, _vec, _vec)
 #: ``grf_batch(Y, p, out, m, W)`` (:func:`runimpact.codegen.generate_batch_source`).
 GRF_BATCH_SIGNATURE = types.void(types.float64[:, ::1], _vec, _vec, types.int64,
                                  types.float64[:, ::1])
+#: ``rhs_lanes(t, Y, P, DY, m, W)`` (:func:`runimpact.codegen.generate_lanes_source`).
+RHS_LANES_SIGNATURE = types.void(_vec, types.float64[:, ::1], types.float64[:, ::1],
+                                 types.float64[:, ::1], types.int64, types.float64[:, ::1])
 _RHS = types.FunctionType(RHS_SIGNATURE)
 _GRF = types.FunctionType(GRF_SIGNATURE)
 _OUT = types.FunctionType(OUTPUTS_SIGNATURE)
@@ -1039,16 +1042,402 @@ def sweep_measures_serial(rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, a
                      s_scratch, y_grid)
 
 
+_RHSL = types.FunctionType(RHS_LANES_SIGNATURE)
+
+_LANE_FINISH_SIGNATURE = types.void(
+    _GRFB, _i64, _i64, _i64, _i64, _f64, _mat, _mat, _vec, types.boolean, _mat, _vec, _i64, _vec,
+    types.boolean, _f64, _f64, _f64, _mat, types.int64[::1], _mat)
+
+_LANES_SIGNATURE = types.void(
+    _RHS, _GRF, _RHSL, _GRFB, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64,
+    types.boolean, types.boolean, _mat, _i64, types.boolean, _f64, _f64, _f64, _mat, _mat,
+    types.int64[::1], _mat, _mat, _i64)
+
+
+def _lane_finish(grf_batch, r, st, nf, m, peak0, grid, P, t_grid, keep_grf, G_out, g_scratch,
+                 acc_col, a, simulated, min_prominence, max_time, threshold, M_out, info, work):
+    """The end of run ``r`` of :func:`sweep_lanes_serial` (as :func:`measure_run`'s)."""
+    g = G_out[r] if keep_grf else g_scratch
+    m = min(m, g.shape[0])
+    grf_batch(grid, P[r], g, m, work)
+    f_max = 0.0
+    for i in range(m):
+        if g[i] > f_max:
+            f_max = g[i]
+    if st >= 0 and peak0 > 0.0 and f_max < (1.0 - PEAK_RESOLUTION) * peak0:
+        st = -5
+    info[3 * r] = m
+    info[3 * r + 1] = st
+    info[3 * r + 2] = nf
+    out = M_out[r]
+    if st >= 0:
+        curve_measures(t_grid, g, m, a, acc_col >= 0, simulated, min_prominence, max_time,
+                       threshold, out)
+    else:
+        for k in range(out.shape[0]):
+            out[k] = np.nan
+
+
+def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol,
+                       h_max, max_steps, stop_at_takeoff, keep_grf, G_out, acc_col, simulated,
+                       min_prominence, max_time, threshold, Y_max, M_out, info, work, lane_work,
+                       lanes):
+    """The measures of every row of ``Y0``/``P``, ``lanes`` runs at a time (no GIL).
+
+    What :func:`sweep_measures_serial` computes without ``keep_states``,
+    with the steps of ``lanes`` runs taken together: each of the runs in
+    flight (a *lane*) has its own time, step size, step count and status,
+    and every attempted step evaluates the stages of all lanes with one
+    call of ``rhs_lanes`` (:func:`runimpact.codegen.generate_lanes_source`),
+    whose logarithms and exponentials are then vector operations over the
+    lanes.  A lane whose run ends (at ``t_end``, at take-off, or failing)
+    is measured and given the next run.  Per lane, every operation of
+    :func:`_dopri5_core` is done in the same order (the prologue of a run,
+    its initial step and its take-off search call ``rhs`` and ``grf``
+    themselves), so with the scalar vector-math fallback the numbers are
+    :func:`measure_run`'s to the bit, and otherwise differ only by the
+    vector functions' last-place differences.  A run's numbers do not
+    depend on its lane or on the other runs.  ``work`` is ``grf_batch``'s
+    workspace, ``lane_work`` ``rhs_lanes``'s (``padded(lanes)`` columns).
+    """
+    runs = Y0.shape[0]
+    n = Y0.shape[1]
+    n_p = P.shape[1]
+    n_grid = t_grid.shape[0]
+    n_out = int(np.floor(t_end / dt + 1e-9)) + 2
+    L = lanes
+    Yl = np.empty((n, L))
+    Yn = np.empty((n, L))
+    Yt = np.empty((n, L))
+    K = np.empty((7, n, L))
+    Q = np.empty((4, n, L))
+    Pl = np.empty((n_p, L))
+    Tl = np.zeros(L)
+    cl = np.zeros(L)
+    tl = np.zeros(L)
+    hl = np.zeros(L)
+    pk0 = np.zeros(L)
+    pk1 = np.zeros(L)
+    run_of = np.full(L, -1, dtype=np.int64)
+    steps = np.zeros(L, dtype=np.int64)
+    i_out = np.zeros(L, dtype=np.int64)
+    nfev = np.zeros(L, dtype=np.int64)
+    rejected = np.zeros(L, dtype=np.bool_)
+    in_contact = np.zeros(L, dtype=np.bool_)
+    grids = np.empty((L, n_grid, n))
+    accs = np.empty((L, n_grid if acc_col >= 0 else 1))
+    g_scratch = np.full(n_grid, np.nan)
+    K1, K2, K3, K4, K5, K6 = K[1], K[2], K[3], K[4], K[5], K[6]
+    y = np.empty(n)
+    y_tmp = np.empty(n)
+    k0 = np.empty(n)
+    k1 = np.empty(n)
+    d_g = np.empty(n)
+    scale = np.empty(n)
+    yq = np.empty(n)
+    ys = np.empty(n)
+    pq = np.empty(n_p)
+    en_l = np.zeros(L)
+    fin_l = np.ones(L, dtype=np.bool_)
+    Er = np.zeros(L)
+    Qa = np.zeros(L)
+    Qq = np.empty((4, n))
+    err_exp = -1.0 / 5.0
+    # Idle lanes compute with run 0's numbers (finite), never read.
+    for l in range(L):
+        for j in range(n):
+            Yl[j, l] = Y0[0, j]
+            Yn[j, l] = Y0[0, j]
+            for s in range(7):
+                K[s, j, l] = 0.0
+        for k in range(n_p):
+            Pl[k, l] = P[0, k]
+    next_run = 0
+    while True:
+        # Give each free lane a run, and take every lane's checks before a step.
+        active = 0
+        for l in range(L):
+            while True:
+                if run_of[l] < 0:
+                    if next_run >= runs:
+                        break
+                    r = next_run
+                    next_run += 1
+                    # (the run's parameters copied to pq, never a view in a
+                    # variable: an array variable reassigned in a loop costs
+                    # atomic reference counting at every pass)
+                    for k in range(n_p):
+                        pq[k] = P[r, k]
+                    # The prologue of _dopri5_core (store=False), for run r.
+                    for j in range(n):
+                        y[j] = Y0[r, j]
+                        grids[l, 0, j] = y[j]
+                        Y_max[r, j] = -np.inf
+                    if acc_col >= 0:
+                        rhs(0.0, y, pq, d_g)
+                        accs[l, 0] = d_g[acc_col]
+                    for j in range(n // 2):
+                        Y_max[r, j] = max(Y_max[r, j], y[j])
+                    bad = False
+                    for j in range(n):
+                        if not np.isfinite(y[j]):
+                            bad = True
+                    if bad:
+                        _lane_finish(grf_batch, r, -3, 0, 1, 0.0, grids[l], P, t_grid, keep_grf,
+                                     G_out, g_scratch, acc_col, accs[l], simulated,
+                                     min_prominence, max_time, threshold, M_out, info, work)
+                        continue
+                    rhs(0.0, y, pq, k0)
+                    for j in range(n):
+                        if not np.isfinite(k0[j]):
+                            bad = True
+                    if bad:
+                        _lane_finish(grf_batch, r, -3, 1, 1, 0.0, grids[l], P, t_grid, keep_grf,
+                                     G_out, g_scratch, acc_col, accs[l], simulated,
+                                     min_prominence, max_time, threshold, M_out, info, work)
+                        continue
+                    for j in range(n):
+                        scale[j] = atol + abs(y[j]) * rtol
+                    d0 = _norm(y / scale)
+                    d1 = _norm(k0 / scale)
+                    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+                    h0 = min(h0, t_end)
+                    if not (h0 > 0.0 and np.isfinite(h0)):
+                        _lane_finish(grf_batch, r, -4, 1, 1, 0.0, grids[l], P, t_grid, keep_grf,
+                                     G_out, g_scratch, acc_col, accs[l], simulated,
+                                     min_prominence, max_time, threshold, M_out, info, work)
+                        continue
+                    for j in range(n):
+                        y_tmp[j] = y[j] + h0 * k0[j]
+                    rhs(0.0 + h0, y_tmp, pq, k1)
+                    d2 = _norm((k1 - k0) / scale) / h0
+                    if d1 <= 1e-15 and d2 <= 1e-15:
+                        h1 = max(1e-6, h0 * 1e-3)
+                    else:
+                        h1 = (0.01 / max(d1, d2)) ** (1 / 5)
+                    h = min(100 * h0, h1, h_max)
+                    if not (h > 0.0 and np.isfinite(h)):
+                        _lane_finish(grf_batch, r, -4, 2, 1, 0.0, grids[l], P, t_grid, keep_grf,
+                                     G_out, g_scratch, acc_col, accs[l], simulated,
+                                     min_prominence, max_time, threshold, M_out, info, work)
+                        continue
+                    f0 = grf(y, pq)
+                    in_contact[l] = f0 > 0.0
+                    pk0[l] = f0 if f0 > 0.0 else 0.0
+                    pk1[l] = 0.0
+                    run_of[l] = r
+                    tl[l] = 0.0
+                    hl[l] = h
+                    steps[l] = 0
+                    i_out[l] = 1
+                    nfev[l] = 2
+                    rejected[l] = False
+                    for j in range(n):
+                        Yl[j, l] = y[j]
+                        K[0, j, l] = k0[j]
+                    for k in range(n_p):
+                        Pl[k, l] = pq[k]
+                r = run_of[l]
+                # The checks at the top of _dopri5_core's step loop.
+                st = 0
+                if steps[l] >= max_steps:
+                    st = -1
+                else:
+                    steps[l] += 1
+                    t = tl[l]
+                    if not (hl[l] > 4.0 * _EPS * abs(t)) or hl[l] <= 0.0:
+                        st = -2
+                    elif t + hl[l] > t_end:
+                        hl[l] = t_end - t
+                if st < 0:
+                    run_of[l] = -1
+                    _lane_finish(grf_batch, r, st, nfev[l], i_out[l], pk0[l], grids[l], P,
+                                 t_grid, keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
+                                 min_prominence, max_time, threshold, M_out, info, work)
+                    continue
+                active += 1
+                break
+        if active == 0:
+            break
+        # The stages of every lane (idle lanes too: their numbers are never read).
+        for s in range(1, 6):
+            for j in range(n):
+                for l in range(L):
+                    Yt[j, l] = Yl[j, l]
+            for r_ in range(s):
+                for l in range(L):
+                    cl[l] = hl[l] * _A[s, r_]
+                for j in range(n):
+                    for l in range(L):
+                        Yt[j, l] += cl[l] * K[r_, j, l]
+            for l in range(L):
+                Tl[l] = tl[l] + _C[s] * hl[l]
+            if s == 1:
+                rhs_lanes(Tl, Yt, Pl, K1, L, lane_work)
+            elif s == 2:
+                rhs_lanes(Tl, Yt, Pl, K2, L, lane_work)
+            elif s == 3:
+                rhs_lanes(Tl, Yt, Pl, K3, L, lane_work)
+            elif s == 4:
+                rhs_lanes(Tl, Yt, Pl, K4, L, lane_work)
+            else:
+                rhs_lanes(Tl, Yt, Pl, K5, L, lane_work)
+        for j in range(n):
+            for l in range(L):
+                Yn[j, l] = Yl[j, l]
+        for r_ in range(6):
+            for l in range(L):
+                cl[l] = hl[l] * _B[r_]
+            for j in range(n):
+                for l in range(L):
+                    Yn[j, l] += cl[l] * K[r_, j, l]
+        for l in range(L):
+            Tl[l] = tl[l] + hl[l]
+        rhs_lanes(Tl, Yn, Pl, K6, L, lane_work)
+        # Error norms and dense-output polynomials of every lane, as vector
+        # loops over the lanes (each lane's numbers in _dopri5_core's order).
+        for l in range(L):
+            en_l[l] = 0.0
+            fin_l[l] = True
+        for j in range(n):
+            for l in range(L):
+                Er[l] = 0.0
+            for r_ in range(7):
+                c = _E[r_]
+                for l in range(L):
+                    Er[l] += c * K[r_, j, l]
+            for l in range(L):
+                e = hl[l] * Er[l]
+                sc = atol + max(abs(Yl[j, l]), abs(Yn[j, l])) * rtol
+                fin_l[l] = fin_l[l] and np.isfinite(Yn[j, l]) and np.isfinite(K[6, j, l])
+                q = e / sc
+                en_l[l] += q * q
+        for k in range(4):
+            for j in range(n):
+                c0 = _P[0, k]
+                for l in range(L):
+                    Qa[l] = K[0, j, l] * c0
+                for i in range(2, 7):
+                    c = _P[i, k]
+                    for l in range(L):
+                        Qa[l] += K[i, j, l] * c
+                for l in range(L):
+                    Q[k, j, l] = hl[l] * Qa[l]
+        # Each lane's step: accepted or not, its grid rows, its end.
+        for l in range(L):
+            r = run_of[l]
+            if r < 0:
+                continue
+            nfev[l] += 6
+            t = tl[l]
+            h = hl[l]
+            en = en_l[l]
+            if not fin_l[l]:
+                if h > 1e-12:
+                    hl[l] = h * 0.25
+                    continue
+                run_of[l] = -1
+                _lane_finish(grf_batch, r, -3, nfev[l], i_out[l], pk0[l], grids[l], P, t_grid,
+                             keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
+                             min_prominence, max_time, threshold, M_out, info, work)
+                continue
+            en = np.sqrt(en / n)
+            if not np.isfinite(en):
+                hl[l] = h * 0.25
+                rejected[l] = True
+                continue
+            if en > 1.0:
+                hl[l] = h * max(_MIN_FACTOR, _SAFETY * en ** err_exp)
+                rejected[l] = True
+                continue
+            t_new = t + h
+            # The lane's state, polynomial and parameters, contiguous.
+            for j in range(n):
+                yq[j] = Yn[j, l]
+                ys[j] = Yl[j, l]
+                for k in range(4):
+                    Qq[k, j] = Q[k, j, l]
+            for k in range(n_p):
+                pq[k] = Pl[k, l]
+            f_new = grf(yq, pq)
+            if f_new > pk0[l]:
+                pk0[l] = f_new
+                pk1[l] = t_new
+            stop = False
+            t_stop = t_new
+            if in_contact[l] and f_new <= 0.0:
+                lo, hi = 0.0, 1.0
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    _dense(ys, Qq, mid, y_tmp)
+                    if grf(y_tmp, pq) > 0.0:
+                        lo = mid
+                    else:
+                        hi = mid
+                t_stop = t + hi * h
+                in_contact[l] = False
+                stop = stop_at_takeoff
+            elif f_new > 0.0:
+                in_contact[l] = True
+            t_lim = t_stop if stop else t_new
+            io = i_out[l]
+            next_out = io * dt
+            while next_out <= t_lim + 1e-12 * dt and io < n_out - 1:
+                theta = (next_out - t) / h
+                if theta > 1.0:
+                    theta = 1.0
+                for j in range(n):
+                    grids[l, io, j] = ys[j] + theta * (Qq[0, j] + theta * (
+                        Qq[1, j] + theta * (Qq[2, j] + theta * Qq[3, j])))
+                if acc_col >= 0:
+                    for j in range(n):
+                        y_tmp[j] = grids[l, io, j]
+                    rhs(0.0, y_tmp, pq, d_g)
+                    accs[l, io] = d_g[acc_col]
+                for j in range(n // 2):
+                    Y_max[r, j] = max(Y_max[r, j], grids[l, io, j])
+                io += 1
+                next_out = io * dt
+            i_out[l] = io
+            if stop:
+                run_of[l] = -1
+                _lane_finish(grf_batch, r, 1, nfev[l], io, pk0[l], grids[l], P, t_grid,
+                             keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
+                             min_prominence, max_time, threshold, M_out, info, work)
+                continue
+            tl[l] = t_new
+            for j in range(n):
+                Yl[j, l] = Yn[j, l]
+                K[0, j, l] = K[6, j, l]
+            if en == 0.0:
+                factor = _MAX_FACTOR
+            else:
+                factor = min(_MAX_FACTOR, _SAFETY * en ** err_exp)
+            if rejected[l]:
+                factor = min(1.0, factor)
+            rejected[l] = False
+            hl[l] = min(h * factor, h_max)
+            if not t_new < t_end:
+                run_of[l] = -1
+                _lane_finish(grf_batch, r, 0, nfev[l], io, pk0[l], grids[l], P, t_grid,
+                             keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
+                             min_prominence, max_time, threshold, M_out, info, work)
+
+
 # The sweep kernels are compiled (or loaded from Numba's disk cache) on first
 # use, not at import: a process that only simulates, or only reads measures
 # of curves, does not pay for them (about a fifth of the kernels' compile
 # time into an empty cache).
-_SWEEP_PY = {f.__name__: f for f in (measure_run, _measure_row, sweep_measures_serial)}
-del measure_run, _measure_row, sweep_measures_serial
+_SWEEP_PY = {f.__name__: f for f in (measure_run, _measure_row, sweep_measures_serial,
+                                      _lane_finish, sweep_lanes_serial)}
+del measure_run, _measure_row, sweep_measures_serial, _lane_finish, sweep_lanes_serial
 _SWEEP_LOCK = threading.Lock()
 _SWEEP_SIGNATURES = (("measure_run", _RUN_SIGNATURE, {"error_model": "numpy"}),
                      ("_measure_row", _ROW_SIGNATURE, {"error_model": "numpy"}),
-                     ("sweep_measures_serial", _SWEEP_MEASURES_SIGNATURE, {"nogil": True}))
+                     ("sweep_measures_serial", _SWEEP_MEASURES_SIGNATURE, {"nogil": True}),
+                     ("_lane_finish", _LANE_FINISH_SIGNATURE, {"error_model": "numpy"}),
+                     ("sweep_lanes_serial", _LANES_SIGNATURE,
+                      {"nogil": True, "error_model": "numpy"}))
 
 
 def sweep_kernels() -> dict:
@@ -1064,10 +1453,11 @@ def sweep_kernels() -> dict:
             # compiled when it is.
             for name, sig, kw in _SWEEP_SIGNATURES:
                 g[name] = _jit(sig, **kw)(_SWEEP_PY[name])
-        return {"measure_run": g["measure_run"], "sweep_measures_serial": g["sweep_measures_serial"]}
+        return {"measure_run": g["measure_run"], "sweep_measures_serial": g["sweep_measures_serial"],
+                "sweep_lanes_serial": g["sweep_lanes_serial"]}
 
 
 def __getattr__(name):
-    if name in ("measure_run", "sweep_measures_serial"):
+    if name in ("measure_run", "sweep_measures_serial", "sweep_lanes_serial"):
         return sweep_kernels()[name]
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

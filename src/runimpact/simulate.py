@@ -549,6 +549,12 @@ def _implausible(model, Y_max, cols, ok):
     return ok & flag
 
 
+#: Runs a sweep integrates together (:func:`runimpact.integrate.sweep_lanes_serial`);
+#: 1 runs them one at a time (:func:`runimpact.integrate.sweep_measures_serial`).
+#: The numbers do not depend on it.
+SWEEP_LANES = 16
+
+
 def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
     """Runs ``Y0``/``P`` of a sweep on the calling thread, into the given arrays.
 
@@ -559,9 +565,18 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
     for ``grf_batch``.  The kernel releases the GIL.
     """
     work = np.ones((max(1, c.batch_rows), vecmath.padded(run["n_grid"])))
-    integrate.sweep_kernels()["sweep_measures_serial"](
-        c.rhs, c.grf, c.grf_batch, Y0, P, *run["args"][:10], S, G, *run["args"][10:], Y_max, M,
-        info, work)
+    kernels = integrate.sweep_kernels()
+    if run["keep_states"] or SWEEP_LANES < 2:
+        kernels["sweep_measures_serial"](
+            c.rhs, c.grf, c.grf_batch, Y0, P, *run["args"][:10], S, G, *run["args"][10:], Y_max,
+            M, info, work)
+        return
+    lanes = int(SWEEP_LANES)
+    lane_work = np.ones((max(1, c.lanes_rows), vecmath.padded(lanes)))
+    a = run["args"]
+    kernels["sweep_lanes_serial"](
+        c.rhs, c.grf, c.rhs_lanes, c.grf_batch, Y0, P, *a[:8], a[8], G, *a[10:], Y_max, M, info,
+        work, lane_work, lanes)
 
 
 def _run_chunk(model, Y0, P, run):

@@ -54,7 +54,7 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-__all__ = ["BACKEND", "WIDTH", "exp_rows", "log_rows", "padded"]
+__all__ = ["BACKEND", "WIDTH", "exp_rows", "log_rows", "padded", "pow_call"]
 
 #: Environment variable that forces the scalar functions (value ``scalar``).
 ENV = "RUNIMPACT_VECTOR_MATH"
@@ -123,6 +123,30 @@ def _vector_call(symbol, width):
         return sig, codegen
 
     return call
+
+
+@intrinsic
+def pow_call(typingctx, a, b):
+    """``a ** b`` (C's ``pow``, the function Numba's ``**`` of floats calls: the same bits).
+
+    A call the compiler may not speculate: in a loop over the rows of a
+    staged function, a rarely taken ``a ** b`` branch (``_powlv``'s
+    fallback) stays a branch, instead of a ``pow`` computed for every row
+    and then discarded (which made a vectorised loop twice as slow).
+    """
+    if not (isinstance(a, types.Float) and isinstance(b, types.Float)):
+        return None
+    sig = types.float64(types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        from llvmlite import ir
+        d = ir.DoubleType()
+        x, y = (context.cast(builder, v, t, types.float64)
+                for v, t in zip(args, signature.args))
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(d, [d, d]), "pow")
+        return builder.call(fn, [x, y])
+
+    return sig, codegen
 
 
 if WIDTH > 1:
