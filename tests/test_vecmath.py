@@ -118,7 +118,8 @@ def test_grf_batch_equals_grf_for_every_catalogue_model(name):
     m = Y.shape[0]
     work = np.full((max(1, c.batch_rows), vecmath.padded(m)), 1.0)
     got = np.full(m, -1.0)
-    c.grf_batch(Y, p, got, m, work)
+    Yc = np.ascontiguousarray(Y[:, list(c.grf_columns)].T)     # the entries the GRF reads
+    c.grf_batch(Yc, p, got, m, work)
     want = np.array([c.grf(Y[i], p) for i in range(m)])
     assert np.array_equal(np.isnan(got), np.isnan(want))
     assert np.array_equal(got == 0.0, want == 0.0)
@@ -130,7 +131,7 @@ def test_grf_batch_equals_grf_for_every_catalogue_model(name):
         assert np.array_equal(got, want, equal_nan=True)     # the same operations, bit for bit
     # Rows beyond m are left alone.
     short = np.full(m, -1.0)
-    c.grf_batch(Y, p, short, m - 3, work)
+    c.grf_batch(Yc, p, short, m - 3, work)
     assert np.all(short[m - 3:] == -1.0)
     assert np.array_equal(short[:m - 3], got[:m - 3], equal_nan=True)
 
@@ -175,20 +176,92 @@ _SCALAR_CHILD = textwrap.dedent("""
                                             rng.uniform(-2, 2, (300, n))]))
         w = np.ones((max(1, c.batch_rows), 300))
         g = np.empty(300)
-        c.grf_batch(Y, p, g, 300, w)
+        c.grf_batch(np.ascontiguousarray(Y[:, list(c.grf_columns)].T), p, g, 300, w)
         assert np.array_equal(g, [c.grf(Y[i], p) for i in range(300)], equal_nan=True), name
     ln = ri.model("liu-nigg", shoe="hard", v0=0.6)
     sw = ri.sweep(ln, {"k1": [4e3, 6e3, 9e3], "c1": [200.0, 300.0, 800.0]}, 0.3)
     for i, (k1, c1) in enumerate([(4e3, 200.0), (6e3, 300.0), (9e3, 800.0)]):
         r = ri.simulate(ln, 0.3, params={"k1": k1, "c1": c1})
         assert np.array_equal(sw.grf[i, :r.t.size], r.grf), i
+    check_lanes(same_bits=True)
     print("scalar fallback: same bits")
 """)
+
+# Runs a sweep integrates together (the lane kernel) against one at a time.
+_LANES = textwrap.dedent("""
+    import sys
+    import numpy as np
+    import runimpact as ri
+    SIM = sys.modules["runimpact.simulate"]
+
+
+    def _sweeps(model, params, t_end, **kw):
+        out = []
+        for lanes in (1, 16, 5):
+            SIM.SWEEP_LANES = lanes
+            try:
+                out.append(ri.sweep(model, params, t_end, errors="ignore", **kw))
+            finally:
+                SIM.SWEEP_LANES = 16
+        return out
+
+
+    def check_lanes(same_bits):
+        rng = np.random.default_rng(8)
+        ln = ri.model("liu-nigg", shoe="hard", v0=0.6)
+        n = 37                                    # not a multiple of the lanes
+        sets = {"k1": rng.uniform(1e3, 2e4, n), "c1": rng.uniform(100.0, 1000.0, n),
+                "k2": rng.uniform(1e3, 2e4, n), "c2": rng.uniform(100.0, 1000.0, n)}
+        cases = [
+            (ln, sets, 0.3, dict(deceleration="m1")),
+            (ln, sets, 0.3, dict(keep_states=True, keep_grf=False)),
+            (ln, {k: v[:3] for k, v in sets.items()}, 0.3, dict(stop_at_takeoff=False)),
+            (ln, sets, 0.3, dict(max_steps=40)),                     # every run fails (-1)
+            (ln, {"k1": [6e3, 5e4], "c1": [300.0, 1e5]}, 0.05, dict(dt=1e-3)),
+            (ri.model("kim"), {"k1": rng.uniform(2e4, 6e4, 9)}, 0.3, {}),
+            (ri.model("hopping-1d"), {"k_ver": rng.uniform(1e4, 4e4, 9)}, 0.5,
+             dict(deceleration="m1")),
+        ]
+        for model, params, t_end, kw in cases:
+            one, *others = _sweeps(model, params, t_end, **kw)
+            for other in others:
+                assert np.array_equal(one.status, other.status), (model.name, kw)
+                assert np.array_equal(one.nfev, other.nfev), (model.name, kw)
+                assert np.array_equal(one.n_valid, other.n_valid), (model.name, kw)
+                pairs = [(one.measures[k], other.measures[k]) for k in one.measures]
+                if one.grf is not None:
+                    pairs.append((one.grf, other.grf))
+                if one.states is not None:
+                    pairs.append((one.states, other.states))
+                for a, b in pairs:
+                    assert np.array_equal(np.isnan(a), np.isnan(b)), (model.name, kw)
+                    if same_bits:
+                        assert np.array_equal(a, b, equal_nan=True), (model.name, kw)
+                    else:
+                        ok = ~np.isnan(a)
+                        scale = max(1.0, float(np.max(np.abs(a[ok])))) if ok.any() else 1.0
+                        assert np.max(np.abs(a[ok] - b[ok]), initial=0.0) <= 1e-12 * scale, \
+                            (model.name, kw)
+        return True
+""")
+
+
+def test_runs_integrated_together_equal_runs_one_at_a_time():
+    """Lanes against one run at a time: equal counts, statuses and NaNs; numbers to 1e-12.
+
+    (The vector functions make the lanes' right-hand sides differ from the
+    scalar ones in the last place; the child process below checks that with
+    the scalar fallback they are the same bits.)
+    """
+    namespace = {}
+    exec(_LANES, namespace)
+    assert namespace["check_lanes"](same_bits=vecmath.WIDTH == 1)
 
 
 def test_scalar_fallback_gives_the_scalar_codes_numbers_bit_for_bit():
     env = dict(os.environ, RUNIMPACT_VECTOR_MATH="scalar")
-    res = subprocess.run([sys.executable, "-c", _SCALAR_CHILD], env=env, capture_output=True,
+    res = subprocess.run([sys.executable, "-c", _LANES + _SCALAR_CHILD], env=env,
+                         capture_output=True,
                          text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-3000:]
     assert "scalar fallback: same bits" in res.stdout

@@ -13,6 +13,14 @@ Numba.  The generated functions are:
 ``outputs(y, p, out)``
     writes every output (GRF first, then the element forces) into ``out``.
 
+and, for sweeps, two *staged* functions (:func:`generate_batch_source`,
+:func:`generate_lanes_source`), compiled on first use: ``grf_batch``, the
+GRF of many states, and ``rhs_lanes``, ``rhs`` of many runs at once.  They
+compute the same expressions with the same operations, except that their
+logarithms and exponentials are taken for all states or runs together by
+:mod:`runimpact.vecmath` (so they differ from ``grf`` and ``rhs`` only in
+the last places, and not at all with its scalar fallback).
+
 The source is kept on the result (:attr:`CompiledSystem.source`) so that a
 reader can see exactly what runs.  Compiled systems are cached in memory by
 the text of their source and the names of their parameters and outputs.
@@ -191,6 +199,8 @@ class CompiledSystem:
         with which sweeps integrate several runs at once.
     lanes_rows : int
         Rows of the workspace ``rhs_lanes`` needs.
+    grf_columns : tuple of int
+        The state entries the GRF depends on (the rows of ``grf_batch``'s input).
     """
 
     rhs: object
@@ -206,6 +216,7 @@ class CompiledSystem:
     batch_rows: int = 0
     lanes_source: str = ""
     lanes_rows: int = 0
+    grf_columns: tuple = ()
     _batch: object = None
     _lanes: object = None
 
@@ -444,9 +455,10 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
         if kind == "temp" and any(u > lv for u in uses.get(sym, ())):
             rows[sym] = len(rows)
     per_row = list(ys) + (list(ps) if p_at is not None else [])
-    at = {y: y_at(j) for j, y in enumerate(ys)}
-    if p_at is not None:
-        at |= {p: p_at(k) for k, p in enumerate(ps)}
+    index = {y: j for j, y in enumerate(ys)} | {p: k for k, p in enumerate(ps)}
+
+    def at(x):
+        return y_at(index[x]) if x in set(ys) else p_at(index[x])
     lines = []
     ind2 = indent + "    "
     for lv in range(top + 1):
@@ -460,7 +472,7 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
         lines.append(f"{indent}for i in range(m):")
         for x in per_row:
             if x in used:
-                lines.append(f"{ind2}{x} = {at[x]}")
+                lines.append(f"{ind2}{x} = {at(x)}")
         for x in sorted(used - defined - set(per_row), key=lambda x: x.name):
             if x in rows:
                 lines.append(f"{ind2}{x} = W[{rows[x]}, i]")
@@ -503,11 +515,21 @@ def _batch_symbols(system):
     return n, ys, ps, printer, qdd, outs, shared
 
 
+def grf_columns(system) -> tuple:
+    """Indices of the state entries the vertical GRF depends on (ascending)."""
+    n, ys, ps, printer, qdd, outs, shared = _batch_symbols(system)
+    used = sm.sympify(outs[0]).free_symbols
+    return tuple(j for j, y in enumerate(ys) if y in used)
+
+
 def generate_batch_source(system) -> tuple[str, int]:
     """Source of ``grf_batch(Y, p, out, m, W)`` for ``system``, and its workspace rows.
 
-    ``grf_batch`` writes the vertical GRF [N] of the states ``Y[i]``
-    (``i < m``) into ``out[i]``: ``grf``'s expression, with its logarithms
+    ``grf_batch`` writes the vertical GRF [N] of ``m`` states into
+    ``out[:m]``.  Only the state entries the GRF reads are given
+    (:func:`grf_columns`), one row each: ``Y[k, i]`` is entry
+    ``grf_columns(system)[k]`` of state ``i``, so that every loop runs over
+    contiguous numbers.  It computes ``grf``'s expression, with its logarithms
     and exponentials (the shared powers of :func:`_shared_powers`) taken for
     all rows at once by :mod:`runimpact.vecmath` (see :func:`_staged_body`).
     ``W`` is a workspace of at least ``rows`` rows and
@@ -516,7 +538,9 @@ def generate_batch_source(system) -> tuple[str, int]:
     """
     n, ys, ps, printer, qdd, outs, shared = _batch_symbols(system)
     expr = _vectorised(sm.sympify(outs[0]).xreplace(shared))
-    lines, rows = _staged_body(printer, ["out[i]"], [expr], ys, ps, lambda j: f"Y[i, {j}]")
+    cols = grf_columns(system)
+    lines, rows = _staged_body(printer, ["out[i]"], [expr], ys, ps,
+                               lambda j: f"Y[{cols.index(j)}, i]")
     src = ["def grf_batch(Y, p, out, m, W):"]
     src += [f"    {p} = p[{i}]" for i, p in enumerate(ps)]
     src += lines
@@ -586,6 +610,7 @@ def compile_system(system) -> CompiledSystem:
         batch_rows=batch_rows,
         lanes_source=lanes_source,
         lanes_rows=lanes_rows,
+        grf_columns=grf_columns(system),
     )
     _CACHE[key] = compiled
     return compiled

@@ -29,6 +29,18 @@ keeps at most :data:`FIRST_ROWS` rows at first (or the requested grid, if
 smaller), and one that needs more is run again with four times as many
 (the same steps, so the same numbers).
 
+Sweeps (:func:`runimpact.sweep`) integrate several runs together: in
+:func:`sweep_lanes_serial` each of ``lanes`` runs in flight has its own
+time, step size and status, and every attempted step evaluates the stages
+of all of them with one call of a generated ``rhs_lanes``, whose
+logarithms and exponentials are vector operations over the runs
+(:mod:`runimpact.vecmath`); the GRF of a whole grid is computed the same
+way, by a generated ``grf_batch``.  Per run the operations are those of
+:func:`_dopri5_core`, in the same order: with the scalar fallback of
+:mod:`runimpact.vecmath` the numbers are the same bits as one run at a
+time (:func:`sweep_measures_serial`), and otherwise they differ only in the
+last places, where the vector functions do (``tests/test_vecmath.py``).
+
 A corrupt on-disk cache of these kernels (a truncated file, say) is
 deleted and the kernels recompiled, with a warning (:func:`_jit`).
 """
@@ -138,6 +150,10 @@ _P = np.array([
 assert not _P[1].any()
 
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+# The tableau's entries as scalars, for the lane kernel's written-out stage sums.
+(_A10,), (_A20, _A21), (_A30, _A31, _A32) = _A[1, :1], _A[2, :2], _A[3, :3]
+(_A40, _A41, _A42, _A43), (_A50, _A51, _A52, _A53, _A54) = _A[4, :4], _A[5, :5]
+_B0, _B1, _B2, _B3, _B4, _B5 = _B[:6]
 _EPS = 2.220446049250313e-16
 
 
@@ -208,19 +224,20 @@ FIRST_ROWS = 1 << 16
 _CORE_SIGNATURE = types.Tuple((_vec, _mat, types.int64, types.int64, _vec, _vec, types.int64))(
     _RHS, _GRF, _vec, _vec, types.float64, types.float64, types.float64, types.float64,
     types.float64, types.int64, types.boolean, types.boolean, _mat, types.int64, _vec, _vec,
-    types.int64)
+    types.int64, types.int64[::1])
 
 
 @_jit(_CORE_SIGNATURE, error_model="numpy")
 def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, stop_at_takeoff,
-                 store, y_grid, acc_col, a_out, y_max, rows_cap):
+                 store, y_grid, acc_col, a_out, y_max, rows_cap, cols):
     """The integrator of :func:`dopri5`, storing the states or only what is read from them.
 
     With ``store`` the states on the grid (and the take-off and end rows)
     are returned, as :func:`dopri5` does.  Without it nothing grows: at
-    every grid row ``i`` the state goes to ``y_grid[i]`` (which must have a
-    row for every grid instant; the caller computes the GRF of all rows at
-    once, :func:`measure_run`), with ``acc_col >= 0``
+    every grid row ``i`` the state entries the GRF reads go to
+    ``y_grid[:, i]`` (``y_grid[k, i]`` is entry ``cols[1 + k]``, for
+    ``k < cols[0]``; the caller computes the GRF of all rows at once,
+    :func:`measure_run`); with ``acc_col >= 0``
     the state derivative ``acc_col`` (``rhs(0, y, p)``, as :func:`evaluate`
     computes it) to ``a_out[i]``, and ``y_max`` receives the largest value
     of each coordinate ``y[:n // 2]`` over the grid rows (the state must be
@@ -258,9 +275,10 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     t = 0.0
     t_out[0] = 0.0
     y_out[0] = y
+    n_gc = cols[0]
     if not store:
-        for j in range(n):
-            y_grid[0, j] = y[j]
+        for k in range(n_gc):
+            y_grid[k, 0] = y[cols[1 + k]]
         if acc_col >= 0:
             rhs(0.0, y, p, d_g)
             a_out[0] = d_g[acc_col]
@@ -446,15 +464,15 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
                 if theta > 1.0:
                     theta = 1.0
                 for j in range(n):
-                    y_grid[i_out, j] = y[j] + theta * (Q[0, j] + theta * (
+                    y_g[j] = y[j] + theta * (Q[0, j] + theta * (
                         Q[1, j] + theta * (Q[2, j] + theta * Q[3, j])))
+                for k in range(n_gc):
+                    y_grid[k, i_out] = y_g[cols[1 + k]]
                 if acc_col >= 0:
-                    for j in range(n):
-                        y_g[j] = y_grid[i_out, j]
                     rhs(0.0, y_g, p, d_g)
                     a_out[i_out] = d_g[acc_col]
                 for j in range(n // 2):
-                    y_max[j] = max(y_max[j], y_grid[i_out, j])
+                    y_max[j] = max(y_max[j], y_g[j])
                 i_out += 1
                 next_out = i_out * dt_out
         if full:
@@ -514,9 +532,10 @@ def _dopri5_rows(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
     cap = min(n_out, FIRST_ROWS)
     none = np.empty(0)
     no_rows = np.empty((1, n))
+    no_cols = np.zeros(1, dtype=np.int64)
     while True:
         res = _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps,
-                           stop_at_takeoff, True, no_rows, -1, none, y_max, cap)
+                           stop_at_takeoff, True, no_rows, -1, none, y_max, cap, no_cols)
         if res[2] != _MORE_ROWS:
             return res
         cap = max(cap + 2, min(4 * cap, n_out, max_rows))
@@ -929,12 +948,12 @@ _GRFB = types.FunctionType(GRF_BATCH_SIGNATURE)
 _RUN_SIGNATURE = types.void(
     _RHS, _GRF, _GRFB, _vec, _vec, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
     types.boolean, _mat, _vec, _i64, _vec, types.boolean, _f64, _f64, _f64,
-    _vec, _vec, types.int64[::1], _i64, _mat, _mat)
+    _vec, _vec, types.int64[::1], _i64, _mat, _mat, types.int64[::1])
 
 
 def measure_run(rhs, grf, grf_batch, y0, p, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
                 stop, keep_states, s_out, g, acc_col, a, simulated, min_prominence, max_time,
-                threshold, y_max, out, info, r, y_grid, work):
+                threshold, y_max, out, info, r, y_grid, work, cols):
     """One run of :func:`sweep_measures_serial`: integrate, fill the grid rows, measure.
 
     ``g`` (and ``a`` when ``acc_col >= 0``) receive the GRF [N] (and the
@@ -942,9 +961,9 @@ def measure_run(rhs, grf, grf_batch, y0, p, t_grid, t_end, dt, rtol, atol, h_max
     ``keep_states``; ``info[3 r: 3 r + 3]`` the number of grid rows, the
     status and the right-hand-side evaluations.  The GRF of all grid rows
     is computed at once by ``grf_batch``
-    (:func:`runimpact.codegen.generate_batch_source`) from the states, kept
-    in ``y_grid`` (a row per grid instant) when they are not kept in
-    ``s_out``; ``work`` is ``grf_batch``'s workspace.
+    (:func:`runimpact.codegen.generate_batch_source`) from the state
+    entries it reads, kept in ``y_grid`` (a row per entry, ``cols`` as
+    :func:`_dopri5_core` reads it); ``work`` is ``grf_batch``'s workspace.
     """
     n = y0.shape[0]
     for j in range(n):
@@ -957,7 +976,10 @@ def measure_run(rhs, grf, grf_batch, y0, p, t_grid, t_end, dt, rtol, atol, h_max
         if m > 1 and abs(tt[m - 1] - (m - 1) * dt) > 1e-9 * dt:
             m -= 1
         d = np.empty(n)
-        grf_batch(yy, p, g, m, work)
+        for k in range(cols[0]):
+            for i in range(m):
+                y_grid[k, i] = yy[i, cols[1 + k]]
+        grf_batch(y_grid, p, g, m, work)
         for i in range(m):
             if acc_col >= 0:
                 rhs(0.0, yy[i], p, d)
@@ -969,7 +991,7 @@ def measure_run(rhs, grf, grf_batch, y0, p, t_grid, t_end, dt, rtol, atol, h_max
     else:
         _, _, st, nf, _, peak, m = _dopri5_core(
             rhs, grf, y0, p, t_end, dt, rtol, atol, h_max, max_steps, stop, False, y_grid,
-            acc_col, a, y_max, 1)
+            acc_col, a, y_max, 1, cols)
         m = min(m, g.shape[0])
         grf_batch(y_grid, p, g, m, work)
     f_max = 0.0
@@ -992,7 +1014,7 @@ def measure_run(rhs, grf, grf_batch, y0, p, t_grid, t_end, dt, rtol, atol, h_max
 _SWEEP_MEASURES_SIGNATURE = types.void(
     _RHS, _GRF, _GRFB, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64, types.boolean,
     types.boolean, types.boolean, types.float64[:, :, ::1], _mat, _i64, types.boolean, _f64,
-    _f64, _f64, _mat, _mat, types.int64[::1], _mat)
+    _f64, _f64, _mat, _mat, types.int64[::1], _mat, types.int64[::1])
 
 
 _ROW_SIGNATURE = types.void(_i64, *_SWEEP_MEASURES_SIGNATURE.args, _vec, _vec, _mat, _mat)
@@ -1000,19 +1022,20 @@ _ROW_SIGNATURE = types.void(_i64, *_SWEEP_MEASURES_SIGNATURE.args, _vec, _vec, _
 
 def _measure_row(r, rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol, h_max, max_steps,
                  stop, keep_grf, keep_states, S_out, G_out, acc_col, simulated, min_prominence,
-                 max_time, threshold, Y_max, M_out, info, work, g_scratch, a, s_scratch, y_grid):
+                 max_time, threshold, Y_max, M_out, info, work, cols, g_scratch, a, s_scratch,
+                 y_grid):
     """Run ``r`` of :func:`sweep_measures_serial` (scratch rows for what is not kept)."""
     g = G_out[r] if keep_grf else g_scratch
     s = S_out[r] if keep_states else s_scratch
     measure_run(rhs, grf, grf_batch, Y0[r], P[r], t_grid, t_end, dt, rtol, atol, h_max,
                 max_steps, stop, keep_states, s, g, acc_col, a, simulated, min_prominence,
-                max_time, threshold, Y_max[r], M_out[r], info, r, y_grid, work)
+                max_time, threshold, Y_max[r], M_out[r], info, r, y_grid, work, cols)
 
 
 def sweep_measures_serial(rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol, h_max,
                           max_steps, stop, keep_grf, keep_states, S_out, G_out, acc_col,
                           simulated, min_prominence, max_time, threshold, Y_max, M_out, info,
-                          work):
+                          work, cols):
     """:func:`measure_run` for every row of ``Y0``/``P``, on the calling thread (no GIL).
 
     The GRF rows go to ``G_out`` when ``keep_grf`` (else to a scratch row),
@@ -1034,12 +1057,12 @@ def sweep_measures_serial(rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, a
     g_scratch = np.full(n_grid, np.nan)
     a = np.empty(n_grid if acc_col >= 0 else 1)
     s_scratch = np.empty((1, 1))
-    y_grid = np.empty((1, n) if keep_states else (n_grid, n))
+    y_grid = np.empty((cols[0], n_grid))
     for r in range(Y0.shape[0]):
         _measure_row(r, rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol, h_max,
                      max_steps, stop, keep_grf, keep_states, S_out, G_out, acc_col, simulated,
-                     min_prominence, max_time, threshold, Y_max, M_out, info, work, g_scratch, a,
-                     s_scratch, y_grid)
+                     min_prominence, max_time, threshold, Y_max, M_out, info, work, cols,
+                     g_scratch, a, s_scratch, y_grid)
 
 
 _RHSL = types.FunctionType(RHS_LANES_SIGNATURE)
@@ -1051,7 +1074,8 @@ _LANE_FINISH_SIGNATURE = types.void(
 _LANES_SIGNATURE = types.void(
     _RHS, _GRF, _RHSL, _GRFB, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64,
     types.boolean, types.boolean, _mat, _i64, types.boolean, _f64, _f64, _f64, _mat, _mat,
-    types.int64[::1], _mat, _mat, _i64)
+    types.int64[::1], _mat, _mat, _i64, types.int64[::1], types.boolean,
+    types.float64[:, :, ::1])
 
 
 def _lane_finish(grf_batch, r, st, nf, m, peak0, grid, P, t_grid, keep_grf, G_out, g_scratch,
@@ -1081,7 +1105,7 @@ def _lane_finish(grf_batch, r, st, nf, m, peak0, grid, P, t_grid, keep_grf, G_ou
 def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol,
                        h_max, max_steps, stop_at_takeoff, keep_grf, G_out, acc_col, simulated,
                        min_prominence, max_time, threshold, Y_max, M_out, info, work, lane_work,
-                       lanes):
+                       lanes, cols, keep_states, S_out):
     """The measures of every row of ``Y0``/``P``, ``lanes`` runs at a time (no GIL).
 
     What :func:`sweep_measures_serial` computes without ``keep_states``,
@@ -1124,10 +1148,16 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
     nfev = np.zeros(L, dtype=np.int64)
     rejected = np.zeros(L, dtype=np.bool_)
     in_contact = np.zeros(L, dtype=np.bool_)
-    grids = np.empty((L, n_grid, n))
+    n_gc = cols[0]
+    grids = np.empty((L, n_gc, n_grid))
     accs = np.empty((L, n_grid if acc_col >= 0 else 1))
     g_scratch = np.full(n_grid, np.nan)
     K1, K2, K3, K4, K5, K6 = K[1], K[2], K[3], K[4], K[5], K[6]
+    nL = n * L
+    Ylf, Ytf, Ynf = Yl.reshape(nL), Yt.reshape(nL), Yn.reshape(nL)
+    K0f, K1f, K2f = K[0].reshape(nL), K1.reshape(nL), K2.reshape(nL)
+    K3f, K4f, K5f = K3.reshape(nL), K4.reshape(nL), K5.reshape(nL)
+    hv = np.zeros(nL)
     y = np.empty(n)
     y_tmp = np.empty(n)
     k0 = np.empty(n)
@@ -1171,8 +1201,12 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
                     # The prologue of _dopri5_core (store=False), for run r.
                     for j in range(n):
                         y[j] = Y0[r, j]
-                        grids[l, 0, j] = y[j]
                         Y_max[r, j] = -np.inf
+                    for k in range(n_gc):
+                        grids[l, k, 0] = y[cols[1 + k]]
+                    if keep_states:
+                        for j in range(n):
+                            S_out[r, 0, j] = y[j]
                     if acc_col >= 0:
                         rhs(0.0, y, pq, d_g)
                         accs[l, 0] = d_g[acc_col]
@@ -1259,38 +1293,49 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
                 break
         if active == 0:
             break
-        # The stages of every lane (idle lanes too: their numbers are never read).
-        for s in range(1, 6):
-            for j in range(n):
-                for l in range(L):
-                    Yt[j, l] = Yl[j, l]
-            for r_ in range(s):
-                for l in range(L):
-                    cl[l] = hl[l] * _A[s, r_]
-                for j in range(n):
-                    for l in range(L):
-                        Yt[j, l] += cl[l] * K[r_, j, l]
-            for l in range(L):
-                Tl[l] = tl[l] + _C[s] * hl[l]
-            if s == 1:
-                rhs_lanes(Tl, Yt, Pl, K1, L, lane_work)
-            elif s == 2:
-                rhs_lanes(Tl, Yt, Pl, K2, L, lane_work)
-            elif s == 3:
-                rhs_lanes(Tl, Yt, Pl, K3, L, lane_work)
-            elif s == 4:
-                rhs_lanes(Tl, Yt, Pl, K4, L, lane_work)
-            else:
-                rhs_lanes(Tl, Yt, Pl, K5, L, lane_work)
+        # The stages of every lane (idle lanes too: their numbers are never
+        # read), each as one vector loop over the flat (state, lane) numbers:
+        # per number the sums of _dopri5_core, term by term in its order
+        # (c = h a_sr first, then y + c0 k0 + c1 k1 + ...).
         for j in range(n):
             for l in range(L):
-                Yn[j, l] = Yl[j, l]
-        for r_ in range(6):
-            for l in range(L):
-                cl[l] = hl[l] * _B[r_]
-            for j in range(n):
-                for l in range(L):
-                    Yn[j, l] += cl[l] * K[r_, j, l]
+                hv[j * L + l] = hl[l]
+        for i in range(nL):
+            h_ = hv[i]
+            Ytf[i] = Ylf[i] + (h_ * _A10) * K0f[i]
+        for l in range(L):
+            Tl[l] = tl[l] + _C[1] * hl[l]
+        rhs_lanes(Tl, Yt, Pl, K1, L, lane_work)
+        for i in range(nL):
+            h_ = hv[i]
+            Ytf[i] = Ylf[i] + (h_ * _A20) * K0f[i] + (h_ * _A21) * K1f[i]
+        for l in range(L):
+            Tl[l] = tl[l] + _C[2] * hl[l]
+        rhs_lanes(Tl, Yt, Pl, K2, L, lane_work)
+        for i in range(nL):
+            h_ = hv[i]
+            Ytf[i] = Ylf[i] + (h_ * _A30) * K0f[i] + (h_ * _A31) * K1f[i] + (h_ * _A32) * K2f[i]
+        for l in range(L):
+            Tl[l] = tl[l] + _C[3] * hl[l]
+        rhs_lanes(Tl, Yt, Pl, K3, L, lane_work)
+        for i in range(nL):
+            h_ = hv[i]
+            Ytf[i] = (Ylf[i] + (h_ * _A40) * K0f[i] + (h_ * _A41) * K1f[i] + (h_ * _A42) * K2f[i]
+                      + (h_ * _A43) * K3f[i])
+        for l in range(L):
+            Tl[l] = tl[l] + _C[4] * hl[l]
+        rhs_lanes(Tl, Yt, Pl, K4, L, lane_work)
+        for i in range(nL):
+            h_ = hv[i]
+            Ytf[i] = (Ylf[i] + (h_ * _A50) * K0f[i] + (h_ * _A51) * K1f[i] + (h_ * _A52) * K2f[i]
+                      + (h_ * _A53) * K3f[i] + (h_ * _A54) * K4f[i])
+        for l in range(L):
+            Tl[l] = tl[l] + _C[5] * hl[l]
+        rhs_lanes(Tl, Yt, Pl, K5, L, lane_work)
+        for i in range(nL):
+            h_ = hv[i]
+            Ynf[i] = (Ylf[i] + (h_ * _B0) * K0f[i] + (h_ * _B1) * K1f[i] + (h_ * _B2) * K2f[i]
+                      + (h_ * _B3) * K3f[i] + (h_ * _B4) * K4f[i] + (h_ * _B5) * K5f[i])
         for l in range(L):
             Tl[l] = tl[l] + hl[l]
         rhs_lanes(Tl, Yn, Pl, K6, L, lane_work)
@@ -1387,15 +1432,18 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
                 if theta > 1.0:
                     theta = 1.0
                 for j in range(n):
-                    grids[l, io, j] = ys[j] + theta * (Qq[0, j] + theta * (
+                    y_tmp[j] = ys[j] + theta * (Qq[0, j] + theta * (
                         Qq[1, j] + theta * (Qq[2, j] + theta * Qq[3, j])))
-                if acc_col >= 0:
+                for k in range(n_gc):
+                    grids[l, k, io] = y_tmp[cols[1 + k]]
+                if keep_states:
                     for j in range(n):
-                        y_tmp[j] = grids[l, io, j]
+                        S_out[r, io, j] = y_tmp[j]
+                if acc_col >= 0:
                     rhs(0.0, y_tmp, pq, d_g)
                     accs[l, io] = d_g[acc_col]
                 for j in range(n // 2):
-                    Y_max[r, j] = max(Y_max[r, j], grids[l, io, j])
+                    Y_max[r, j] = max(Y_max[r, j], y_tmp[j])
                 io += 1
                 next_out = io * dt
             i_out[l] = io

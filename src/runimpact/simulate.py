@@ -549,9 +549,12 @@ def _implausible(model, Y_max, cols, ok):
     return ok & flag
 
 
-#: Runs a sweep integrates together (:func:`runimpact.integrate.sweep_lanes_serial`);
-#: 1 runs them one at a time (:func:`runimpact.integrate.sweep_measures_serial`).
-#: The numbers do not depend on it.
+#: Runs a sweep integrates together, per thread
+#: (:func:`runimpact.integrate.sweep_lanes_serial`); 1 runs them one at a
+#: time (:func:`runimpact.integrate.sweep_measures_serial`).  16 was the
+#: fastest of 8, 16 and 32 on this project's machine.  The results agree to
+#: the last few places whatever its value (to the bit with the scalar
+#: fallback of :mod:`runimpact.vecmath`).
 SWEEP_LANES = 16
 
 
@@ -566,17 +569,18 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
     """
     work = np.ones((max(1, c.batch_rows), vecmath.padded(run["n_grid"])))
     kernels = integrate.sweep_kernels()
-    if run["keep_states"] or SWEEP_LANES < 2:
+    a = run["args"]
+    # The state entries the GRF reads, counted first (the rows grf_batch reads).
+    cols = np.array([len(c.grf_columns), *c.grf_columns], dtype=np.int64)
+    if SWEEP_LANES < 2:
         kernels["sweep_measures_serial"](
-            c.rhs, c.grf, c.grf_batch, Y0, P, *run["args"][:10], S, G, *run["args"][10:], Y_max,
-            M, info, work)
+            c.rhs, c.grf, c.grf_batch, Y0, P, *a[:10], S, G, *a[10:], Y_max, M, info, work, cols)
         return
     lanes = int(SWEEP_LANES)
     lane_work = np.ones((max(1, c.lanes_rows), vecmath.padded(lanes)))
-    a = run["args"]
     kernels["sweep_lanes_serial"](
         c.rhs, c.grf, c.rhs_lanes, c.grf_batch, Y0, P, *a[:8], a[8], G, *a[10:], Y_max, M, info,
-        work, lane_work, lanes)
+        work, lane_work, lanes, cols, bool(a[9]), S)
 
 
 def _run_chunk(model, Y0, P, run):
@@ -683,7 +687,12 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     :mod:`runimpact.metrics` (:attr:`SweepResult.measures`).  The GRF curves
     are kept unless ``keep_grf=False``: a measures-only sweep stores a few
     numbers per run.  The parameter sets are assembled and validated as
-    arrays (no Python per run).
+    arrays (no Python per run).  Each thread integrates :data:`SWEEP_LANES`
+    runs together, with the logarithms and exponentials of all of them
+    taken as vector operations (:mod:`runimpact.vecmath`): a run's numbers
+    agree with :func:`simulate`'s to the last few decimal places (a few
+    units in the last place of each force), the same method, steps and
+    grid.
 
     Without ``executor`` the runs go to the compiled kernel in chunks of
     about a tenth of a second, on ``numba.get_num_threads()`` threads (set
