@@ -222,8 +222,12 @@ _LANES = textwrap.dedent("""
             (ri.model("hopping-1d"), {"k_ver": rng.uniform(1e4, 4e4, 9)}, 0.5,
              dict(deceleration="m1")),
         ]
+        from runimpact.simulate import compiled
         for model, params, t_end, kw in cases:
             one, *others = _sweeps(model, params, t_end, **kw)
+            c = compiled(model)
+            # Without shared powers no vector function is called: the same bits.
+            exact = same_bits or (c.batch_rows == 0 and c.lanes_rows == 0)
             for other in others:
                 assert np.array_equal(one.status, other.status), (model.name, kw)
                 assert np.array_equal(one.nfev, other.nfev), (model.name, kw)
@@ -235,7 +239,7 @@ _LANES = textwrap.dedent("""
                     pairs.append((one.states, other.states))
                 for a, b in pairs:
                     assert np.array_equal(np.isnan(a), np.isnan(b)), (model.name, kw)
-                    if same_bits:
+                    if exact:
                         assert np.array_equal(a, b, equal_nan=True), (model.name, kw)
                     else:
                         ok = ~np.isnan(a)
@@ -265,3 +269,19 @@ def test_scalar_fallback_gives_the_scalar_codes_numbers_bit_for_bit():
                          text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-3000:]
     assert "scalar fallback: same bits" in res.stdout
+
+
+@pytest.mark.parametrize("name, param, values", [("kim", "k1", (2.5e4, 4e4, 6e4)),
+                                                 ("hopping-1d", "k_ver", (1.5e4, 3e4))])
+def test_sweep_of_a_model_without_shared_powers_is_simulate_to_the_bit(name, param, values):
+    """No vector function is called, so lanes take simulate's steps and numbers exactly."""
+    model = ri.model(name)
+    assert compiled(model).lanes_rows == 0
+    sw = ri.sweep(model, {param: list(values)}, 0.3)
+    for i, v in enumerate(values):
+        r = ri.simulate(model, 0.3, params={param: v})
+        k = int(sw.n_valid[i])
+        on_grid = np.abs(r.t - np.arange(r.t.size) * 1e-4) < 1e-12    # not the take-off row
+        assert k == on_grid.sum() and np.all(on_grid[:k])
+        assert np.array_equal(sw.grf[i, :k], r.grf[:k])
+        assert sw.nfev[i] == r.nfev

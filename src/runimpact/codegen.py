@@ -199,6 +199,8 @@ class CompiledSystem:
         with which sweeps integrate several runs at once.
     lanes_rows : int
         Rows of the workspace ``rhs_lanes`` needs.
+    grf_lanes_source, grf_lanes_rows : str, int
+        The same for ``grf_lanes`` (:func:`generate_grf_lanes_source`).
     grf_columns : tuple of int
         The state entries the GRF depends on (the rows of ``grf_batch``'s input).
     """
@@ -218,7 +220,10 @@ class CompiledSystem:
     lanes_rows: int = 0
     grf_columns: tuple = ()
     _batch: object = None
+    grf_lanes_source: str = ""
+    grf_lanes_rows: int = 0
     _lanes: object = None
+    _grf_lanes: object = None
 
     @property
     def grf_batch(self):
@@ -227,6 +232,14 @@ class CompiledSystem:
             self._batch = _compile_staged(self.batch_source, "grf_batch",
                                           integrate.GRF_BATCH_SIGNATURE)
         return self._batch
+
+    @property
+    def grf_lanes(self):
+        """``grf_lanes(Y, P, out, m, W)`` compiled (on first use; see :func:`generate_grf_lanes_source`)."""
+        if self._grf_lanes is None:
+            self._grf_lanes = _compile_staged(self.grf_lanes_source, "grf_lanes",
+                                              integrate.GRF_LANES_SIGNATURE)
+        return self._grf_lanes
 
     @property
     def rhs_lanes(self):
@@ -548,6 +561,20 @@ def generate_batch_source(system) -> tuple[str, int]:
     return "import math\n\n" + helper_source(body) + body, rows
 
 
+def generate_grf_lanes_source(system) -> tuple[str, int]:
+    """Source of ``grf_lanes(Y, P, out, m, W)``: ``grf`` of ``m`` runs at once, and its rows.
+
+    The layout of :func:`generate_lanes_source` (``Y[j, i]``, ``P[k, i]``);
+    ``out[i]`` is lane ``i``'s vertical GRF [N].
+    """
+    n, ys, ps, printer, qdd, outs, shared = _batch_symbols(system)
+    expr = _vectorised(sm.sympify(outs[0]).xreplace(shared))
+    lines, rows = _staged_body(printer, ["out[i]"], [expr], ys, ps, lambda j: f"Y[{j}, i]",
+                               lambda k: f"P[{k}, i]")
+    body = "\n".join(["def grf_lanes(Y, P, out, m, W):"] + lines) + "\n"
+    return "import math\n\n" + helper_source(body) + body, rows
+
+
 def generate_lanes_source(system) -> tuple[str, int]:
     """Source of ``rhs_lanes(t, Y, P, DY, m, W)`` for ``system``, and its workspace rows.
 
@@ -591,6 +618,7 @@ def compile_system(system) -> CompiledSystem:
         return _CACHE[key]
     batch_source, batch_rows = generate_batch_source(system)
     lanes_source, lanes_rows = generate_lanes_source(system)
+    grf_lanes_source, grf_lanes_rows = generate_grf_lanes_source(system)
     namespace: dict = {}
     exec(compile(source, "<runimpact generated rhs>", "exec"), namespace)
     jit_helpers(namespace)
@@ -610,6 +638,8 @@ def compile_system(system) -> CompiledSystem:
         batch_rows=batch_rows,
         lanes_source=lanes_source,
         lanes_rows=lanes_rows,
+        grf_lanes_source=grf_lanes_source,
+        grf_lanes_rows=grf_lanes_rows,
         grf_columns=grf_columns(system),
     )
     _CACHE[key] = compiled

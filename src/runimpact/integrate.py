@@ -38,8 +38,9 @@ logarithms and exponentials are vector operations over the runs
 way, by a generated ``grf_batch``.  Per run the operations are those of
 :func:`_dopri5_core`, in the same order: with the scalar fallback of
 :mod:`runimpact.vecmath` the numbers are the same bits as one run at a
-time (:func:`sweep_measures_serial`), and otherwise they differ only in the
-last places, where the vector functions do (``tests/test_vecmath.py``).
+time (:func:`sweep_measures_serial`), and otherwise they differ where the
+vector functions differ in the last place (and what follows from that: a
+step size changed in its last place; ``tests/test_vecmath.py``).
 
 A corrupt on-disk cache of these kernels (a truncated file, say) is
 deleted and the kernels recompiled, with a warning (:func:`_jit`).
@@ -58,7 +59,7 @@ from numba import types
 __all__ = ["dopri5", "evaluate", "sweep_measures_serial", "sweep_kernels",
            "measure_run", "curve_measures", "MEASURES", "STATUS_MESSAGES", "RunStatus", "MAX_EVENTS",
            "PEAK_RESOLUTION", "RHS_SIGNATURE", "GRF_SIGNATURE", "OUTPUTS_SIGNATURE",
-           "GRF_BATCH_SIGNATURE", "RHS_LANES_SIGNATURE"]
+           "GRF_BATCH_SIGNATURE", "RHS_LANES_SIGNATURE", "GRF_LANES_SIGNATURE"]
 
 # The generated functions are compiled with these signatures and passed to
 # the kernels below as first-class function pointers: the kernels are then
@@ -73,6 +74,9 @@ GRF_BATCH_SIGNATURE = types.void(types.float64[:, ::1], _vec, _vec, types.int64,
 #: ``rhs_lanes(t, Y, P, DY, m, W)`` (:func:`runimpact.codegen.generate_lanes_source`).
 RHS_LANES_SIGNATURE = types.void(_vec, types.float64[:, ::1], types.float64[:, ::1],
                                  types.float64[:, ::1], types.int64, types.float64[:, ::1])
+#: ``grf_lanes(Y, P, out, m, W)`` (:func:`runimpact.codegen.generate_grf_lanes_source`).
+GRF_LANES_SIGNATURE = types.void(types.float64[:, ::1], types.float64[:, ::1], _vec,
+                                 types.int64, types.float64[:, ::1])
 _RHS = types.FunctionType(RHS_SIGNATURE)
 _GRF = types.FunctionType(GRF_SIGNATURE)
 _OUT = types.FunctionType(OUTPUTS_SIGNATURE)
@@ -1066,13 +1070,14 @@ def sweep_measures_serial(rhs, grf, grf_batch, Y0, P, t_grid, t_end, dt, rtol, a
 
 
 _RHSL = types.FunctionType(RHS_LANES_SIGNATURE)
+_GRFL = types.FunctionType(GRF_LANES_SIGNATURE)
 
 _LANE_FINISH_SIGNATURE = types.void(
     _GRFB, _i64, _i64, _i64, _i64, _f64, _mat, _mat, _vec, types.boolean, _mat, _vec, _i64, _vec,
     types.boolean, _f64, _f64, _f64, _mat, types.int64[::1], _mat)
 
 _LANES_SIGNATURE = types.void(
-    _RHS, _GRF, _RHSL, _GRFB, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64,
+    _RHS, _GRF, _RHSL, _GRFL, _GRFB, _mat, _mat, _vec, _f64, _f64, _f64, _f64, _f64, _i64,
     types.boolean, types.boolean, _mat, _i64, types.boolean, _f64, _f64, _f64, _mat, _mat,
     types.int64[::1], _mat, _mat, _i64, types.int64[::1], types.boolean,
     types.float64[:, :, ::1])
@@ -1102,7 +1107,7 @@ def _lane_finish(grf_batch, r, st, nf, m, peak0, grid, P, t_grid, keep_grf, G_ou
             out[k] = np.nan
 
 
-def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol,
+def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid, t_end, dt, rtol, atol,
                        h_max, max_steps, stop_at_takeoff, keep_grf, G_out, acc_col, simulated,
                        min_prominence, max_time, threshold, Y_max, M_out, info, work, lane_work,
                        lanes, cols, keep_states, S_out):
@@ -1119,8 +1124,8 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
     :func:`_dopri5_core` is done in the same order (the prologue of a run,
     its initial step and its take-off search call ``rhs`` and ``grf``
     themselves), so with the scalar vector-math fallback the numbers are
-    :func:`measure_run`'s to the bit, and otherwise differ only by the
-    vector functions' last-place differences.  A run's numbers do not
+    :func:`measure_run`'s to the bit, and otherwise differ where the vector
+    functions differ in the last place.  A run's numbers do not
     depend on its lane or on the other runs.  ``work`` is ``grf_batch``'s
     workspace, ``lane_work`` ``rhs_lanes``'s (``padded(lanes)`` columns).
     """
@@ -1168,6 +1173,9 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
     ys = np.empty(n)
     pq = np.empty(n_p)
     en_l = np.zeros(L)
+    f_l = np.zeros(L)
+    th = np.empty(n_grid + 1)
+    rows = np.empty((n, n_grid + 1))
     fin_l = np.ones(L, dtype=np.bool_)
     Er = np.zeros(L)
     Qa = np.zeros(L)
@@ -1368,6 +1376,8 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
                         Qa[l] += K[i, j, l] * c
                 for l in range(L):
                     Q[k, j, l] = hl[l] * Qa[l]
+        # Every lane's GRF at the step's end.
+        grf_lanes(Yn, Pl, f_l, L, lane_work)
         # Each lane's step: accepted or not, its grid rows, its end.
         for l in range(L):
             r = run_of[l]
@@ -1396,21 +1406,20 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
                 rejected[l] = True
                 continue
             t_new = t + h
-            # The lane's state, polynomial and parameters, contiguous.
-            for j in range(n):
-                yq[j] = Yn[j, l]
-                ys[j] = Yl[j, l]
-                for k in range(4):
-                    Qq[k, j] = Q[k, j, l]
-            for k in range(n_p):
-                pq[k] = Pl[k, l]
-            f_new = grf(yq, pq)
+            f_new = f_l[l]
             if f_new > pk0[l]:
                 pk0[l] = f_new
                 pk1[l] = t_new
             stop = False
             t_stop = t_new
             if in_contact[l] and f_new <= 0.0:
+                # (the lane's state, polynomial and parameters, contiguous)
+                for j in range(n):
+                    ys[j] = Yl[j, l]
+                    for k in range(4):
+                        Qq[k, j] = Q[k, j, l]
+                for k in range(n_p):
+                    pq[k] = Pl[k, l]
                 lo, hi = 0.0, 1.0
                 for _ in range(60):
                     mid = 0.5 * (lo + hi)
@@ -1425,27 +1434,48 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_batch, Y0, P, t_grid, t_end, dt,
             elif f_new > 0.0:
                 in_contact[l] = True
             t_lim = t_stop if stop else t_new
+            # The step's grid rows: their thetas, then each state entry of
+            # all of them (a vector loop over the rows; per row the Horner
+            # rule of _dense).
             io = i_out[l]
+            nr = 0
             next_out = io * dt
-            while next_out <= t_lim + 1e-12 * dt and io < n_out - 1:
+            while next_out <= t_lim + 1e-12 * dt and io + nr < n_out - 1:
                 theta = (next_out - t) / h
                 if theta > 1.0:
                     theta = 1.0
+                th[nr] = theta
+                nr += 1
+                next_out = (io + nr) * dt
+            if nr > 0:
                 for j in range(n):
-                    y_tmp[j] = ys[j] + theta * (Qq[0, j] + theta * (
-                        Qq[1, j] + theta * (Qq[2, j] + theta * Qq[3, j])))
+                    y_j, q0, q1, q2, q3 = Yl[j, l], Q[0, j, l], Q[1, j, l], Q[2, j, l], Q[3, j, l]
+                    for q in range(nr):
+                        theta = th[q]
+                        rows[j, q] = y_j + theta * (q0 + theta * (q1 + theta * (
+                            q2 + theta * q3)))
                 for k in range(n_gc):
-                    grids[l, k, io] = y_tmp[cols[1 + k]]
-                if keep_states:
-                    for j in range(n):
-                        S_out[r, io, j] = y_tmp[j]
-                if acc_col >= 0:
-                    rhs(0.0, y_tmp, pq, d_g)
-                    accs[l, io] = d_g[acc_col]
+                    j = cols[1 + k]
+                    for q in range(nr):
+                        grids[l, k, io + q] = rows[j, q]
                 for j in range(n // 2):
-                    Y_max[r, j] = max(Y_max[r, j], y_tmp[j])
-                io += 1
-                next_out = io * dt
+                    v = Y_max[r, j]
+                    for q in range(nr):
+                        v = max(v, rows[j, q])
+                    Y_max[r, j] = v
+                if keep_states or acc_col >= 0:
+                    for k in range(n_p):
+                        pq[k] = Pl[k, l]
+                    for q in range(nr):
+                        for j in range(n):
+                            y_tmp[j] = rows[j, q]
+                        if keep_states:
+                            for j in range(n):
+                                S_out[r, io + q, j] = y_tmp[j]
+                        if acc_col >= 0:
+                            rhs(0.0, y_tmp, pq, d_g)
+                            accs[l, io + q] = d_g[acc_col]
+                io += nr
             i_out[l] = io
             if stop:
                 run_of[l] = -1

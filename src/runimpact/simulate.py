@@ -577,9 +577,9 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
             c.rhs, c.grf, c.grf_batch, Y0, P, *a[:10], S, G, *a[10:], Y_max, M, info, work, cols)
         return
     lanes = int(SWEEP_LANES)
-    lane_work = np.ones((max(1, c.lanes_rows), vecmath.padded(lanes)))
+    lane_work = np.ones((max(1, c.lanes_rows, c.grf_lanes_rows), vecmath.padded(lanes)))
     kernels["sweep_lanes_serial"](
-        c.rhs, c.grf, c.rhs_lanes, c.grf_batch, Y0, P, *a[:8], a[8], G, *a[10:], Y_max, M, info,
+        c.rhs, c.grf, c.rhs_lanes, c.grf_lanes, c.grf_batch, Y0, P, *a[:8], a[8], G, *a[10:], Y_max, M, info,
         work, lane_work, lanes, cols, bool(a[9]), S)
 
 
@@ -689,10 +689,16 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     numbers per run.  The parameter sets are assembled and validated as
     arrays (no Python per run).  Each thread integrates :data:`SWEEP_LANES`
     runs together, with the logarithms and exponentials of all of them
-    taken as vector operations (:mod:`runimpact.vecmath`): a run's numbers
-    agree with :func:`simulate`'s to the last few decimal places (a few
-    units in the last place of each force), the same method, steps and
-    grid.
+    taken as vector operations (:mod:`runimpact.vecmath`), with the same
+    method, steps and grid as :func:`simulate`.  For a model whose laws
+    call no vector function (no base raised to two parameter exponents)
+    the numbers are :func:`simulate`'s to the bit.  Otherwise the vector
+    functions' last-place differences can move a step size in its last
+    place: in the tests' Liu & Nigg sweeps the GRF curves then agree to
+    5e-15 of the largest force, and the measures to 1e-9 (required).  A
+    grid instant that falls on a step's end within rounding may then be
+    read from the other step's dense output, a difference within the
+    integrator's accuracy (4e-11 of the peak force in one case seen).
 
     Without ``executor`` the runs go to the compiled kernel in chunks of
     about a tenth of a second, on ``numba.get_num_threads()`` threads (set

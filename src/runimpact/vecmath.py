@@ -165,6 +165,7 @@ if WIDTH > 1:
         """``out[:padded(m)] = log(x[:padded(m)])`` with libmvec (see the module docstring)."""
         for i in range(0, m, _W):
             _vlog(x, out, i)
+
 else:
     @numba.njit(inline="always")
     def exp_rows(x, out, m):
