@@ -184,6 +184,7 @@ _SCALAR_CHILD = textwrap.dedent("""
         r = ri.simulate(ln, 0.3, params={"k1": k1, "c1": c1})
         assert np.array_equal(sw.grf[i, :r.t.size], r.grf), i
     check_lanes(same_bits=True)
+    check_staged_odd_laws()
     print("scalar fallback: same bits")
 """)
 
@@ -221,6 +222,8 @@ _LANES = textwrap.dedent("""
             (ri.model("kim"), {"k1": rng.uniform(2e4, 6e4, 9)}, 0.3, {}),
             (ri.model("hopping-1d"), {"k_ver": rng.uniform(1e4, 4e4, 9)}, 0.5,
              dict(deceleration="m1")),
+            (ri.model("klute-berge"), {"k3": ri.model("klute-berge").params["k3"]
+                                       * rng.uniform(0.8, 1.2, 7)}, 0.3, {}),
         ]
         from runimpact.simulate import compiled
         for model, params, t_end, kw in cases:
@@ -228,6 +231,19 @@ _LANES = textwrap.dedent("""
             c = compiled(model)
             # Without shared powers no vector function is called: the same bits.
             exact = same_bits or (c.batch_rows == 0 and c.lanes_rows == 0)
+            if model.name == "klute-berge" and not exact:
+                # A stiff law (k2 = 1e8 N/m with |v|^e): the vector functions'
+                # last-place differences change some accept/reject decisions,
+                # so the step counts may differ; the measures agree to the
+                # integrator's accuracy.
+                for other in others:
+                    assert np.array_equal(one.status, other.status)
+                    for k in one.measures:
+                        a, b = one.measures[k], other.measures[k]
+                        assert np.array_equal(np.isnan(a), np.isnan(b)), k
+                        ok = ~np.isnan(a)
+                        assert np.all(np.abs(a[ok] - b[ok]) <= 1e-7 * np.abs(a[ok]) + 1e-12), k
+                continue
             for other in others:
                 assert np.array_equal(one.status, other.status), (model.name, kw)
                 assert np.array_equal(one.nfev, other.nfev), (model.name, kw)
@@ -247,6 +263,61 @@ _LANES = textwrap.dedent("""
                         assert np.max(np.abs(a[ok] - b[ok]), initial=0.0) <= 1e-12 * scale, \
                             (model.name, kw)
         return True
+
+
+    def check_staged_odd_laws(scalar=True):
+        # The staged functions against grf/rhs on laws unlike the catalogue's.
+        import math
+        import sympy as sm
+        from runimpact import codegen, vecmath
+        from runimpact.models import System
+        x1, x2, v1, v2 = sm.symbols("x1 x2 v1 v2", real=True)
+        p = sm.symbols("k c a b d e m g", real=True)
+        k, c, a, b, d, e, m, g = p
+        pos = sm.Max(0, -x1)
+        laws = [sm.Piecewise((k * pos + c * v1, x1 < 0), (0, True)),
+                a * pos ** b + c * sm.sign(v1) * sm.Abs(v1) ** e * pos ** d,
+                sm.Min(sm.Max(0, a * pos ** b - c * v1 * pos ** d), 1e6),
+                a * pos ** (sm.Float(1.5) * b) + c * pos ** b,        # a scaled exponent
+                a * pos ** (b * d) + c * pos ** e + k * pos ** (b + d),
+                a * pos ** b + c * pos ** d + k * sm.Abs(x2) ** b + k * sm.Abs(x2) ** d,
+                k * 1.0 + c]                                          # no state
+        rng = np.random.default_rng(0)
+        Y = np.hstack([rng.uniform(-0.03, 0.01, (200, 2)), rng.uniform(-2, 2, (200, 2))])
+        Y = np.ascontiguousarray(np.vstack([Y, [[0.0, 0, 0, 0], [math.nan, 0, 1, 0],
+                                                [-math.inf, 0, 1, 0], [-5e-324, 0, 0.5, 1]]]))
+        n = Y.shape[0]
+        par = np.array([3e4, 500.0, 1e6, 1.38, 0.75, 2.0, 6.0, 9.81])
+        P = np.tile(par, (n, 1))
+        P[:, 3] *= rng.uniform(0.5, 1.5, n)
+        for law in laws:
+            cs = codegen.compile_system(System(
+                q=[x1, x2], u=[v1, v2], qdd=[g - (law + k * (x1 - x2)) / m, g + k * (x1 - x2) / m],
+                outputs={"grf": law}, params=list(p)))
+            want_g = np.array([cs.grf(Y[i], P[i]) for i in range(n)])
+            want_d = np.empty((n, 4))
+            for i in range(n):
+                cs.rhs(0.0, Y[i], np.ascontiguousarray(P[i]), want_d[i])
+            wk = np.ones((max(1, cs.batch_rows, cs.lanes_rows, cs.grf_lanes_rows),
+                          vecmath.padded(n)))
+            Yc = np.ascontiguousarray(Y[:, list(cs.grf_columns)].T).reshape(len(cs.grf_columns), n)
+            one_p = np.full(n, np.nan)
+            cs.grf_batch(Yc, par, one_p, n, wk)
+            want_1 = np.array([cs.grf(Y[i], par) for i in range(n)])
+            gl = np.full(n, np.nan)
+            cs.grf_lanes(np.ascontiguousarray(Y.T), np.ascontiguousarray(P.T), gl, n, wk)
+            dl = np.full((4, n), np.nan)
+            cs.rhs_lanes(np.zeros(n), np.ascontiguousarray(Y.T), np.ascontiguousarray(P.T), dl, n,
+                         wk)
+            for got, want in ((one_p, want_1), (gl, want_g), (dl.T, want_d)):
+                assert np.array_equal(np.isnan(got), np.isnan(want)), law
+                if scalar:
+                    assert np.array_equal(got, want, equal_nan=True), law
+                else:
+                    ok = np.isfinite(want)
+                    scale = max(1.0, float(np.max(np.abs(want[ok]))))
+                    assert np.max(np.abs(got[ok] - want[ok]), initial=0.0) <= 1e-13 * scale, law
+        return True
 """)
 
 
@@ -260,6 +331,13 @@ def test_runs_integrated_together_equal_runs_one_at_a_time():
     namespace = {}
     exec(_LANES, namespace)
     assert namespace["check_lanes"](same_bits=vecmath.WIDTH == 1)
+
+
+def test_staged_functions_on_laws_unlike_the_catalogues():
+    """Piecewise, sign/Abs, Min/Max, scaled, product and sum exponents, two bases, no state."""
+    namespace = {}
+    exec(_LANES, namespace)
+    assert namespace["check_staged_odd_laws"](scalar=vecmath.WIDTH == 1)
 
 
 def test_scalar_fallback_gives_the_scalar_codes_numbers_bit_for_bit():

@@ -109,6 +109,9 @@ class _NumbaPrinter(PythonCodePrinter):
     def _print_LogPV(self, expr):
         return "_logpv({}, {})".format(*(self._print(a) for a in expr.args))
 
+    def _print_EMul(self, expr):
+        return "({}) * ({})".format(*(self._print(a) for a in expr.args))
+
     def _print_PowLV(self, expr):
         return "_powlv({}, {}, {}, {})".format(*(self._print(a) for a in expr.args))
 
@@ -382,7 +385,14 @@ class LogPV(sm.Function):
 
 
 class PowLV(sm.Function):
-    """``PowLV(x, l, e, VExp(e l))``: :class:`PowL` with the exponential taken beforehand."""
+    """``PowLV(x, l, e, VExp(EMul(e, l)))``: :class:`PowL` with the exponential taken beforehand."""
+
+
+class EMul(sm.Function):
+    """``EMul(e, l)``: the product ``(e) * (l)``, unflattened (printed as ``_powl`` computes it).
+
+    SymPy would flatten ``(1.5 b) l`` to ``1.5 (b l)``, another rounding.
+    """
 
 
 _VECTOR_CALLS = {VLog: "_vlog_rows", VExp: "_vexp_rows"}
@@ -391,7 +401,7 @@ _VECTOR_CALLS = {VLog: "_vlog_rows", VExp: "_vexp_rows"}
 def _vectorised(expr):
     """``expr`` with each ``LogP``/``PowL`` written with a batch ``VLog``/``VExp``."""
     expr = expr.replace(LogP, lambda x: LogPV(x, VLog(x)))
-    return expr.replace(PowL, lambda x, lx, e: PowLV(x, lx, e, VExp(e * lx)))
+    return expr.replace(PowL, lambda x, lx, e: PowLV(x, lx, e, VExp(EMul(e, lx))))
 
 
 def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "):

@@ -1128,6 +1128,9 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
     functions differ in the last place.  A run's numbers do not
     depend on its lane or on the other runs.  ``work`` is ``grf_batch``'s
     workspace, ``lane_work`` ``rhs_lanes``'s (``padded(lanes)`` columns).
+    ``cols`` lists the GRF's state entries as :func:`_dopri5_core` reads
+    it, then the entries a grid row needs (those, the coordinates, and all
+    of them with ``keep_states`` or ``acc_col >= 0``).
     """
     runs = Y0.shape[0]
     n = Y0.shape[1]
@@ -1448,7 +1451,8 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                 nr += 1
                 next_out = (io + nr) * dt
             if nr > 0:
-                for j in range(n):
+                for jj in range(1 + n_gc, cols.shape[0]):      # the entries read below
+                    j = cols[jj]
                     y_j, q0, q1, q2, q3 = Yl[j, l], Q[0, j, l], Q[1, j, l], Q[2, j, l], Q[3, j, l]
                     for q in range(nr):
                         theta = th[q]

@@ -570,8 +570,12 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
     work = np.ones((max(1, c.batch_rows), vecmath.padded(run["n_grid"])))
     kernels = integrate.sweep_kernels()
     a = run["args"]
-    # The state entries the GRF reads, counted first (the rows grf_batch reads).
-    cols = np.array([len(c.grf_columns), *c.grf_columns], dtype=np.int64)
+    # The state entries the GRF reads, counted first (the rows grf_batch
+    # reads), then those a grid row needs (the lane kernel interpolates only
+    # these): the GRF's, the coordinates, or all.
+    n = c.n_state
+    need = range(n) if (a[10] >= 0 or a[9]) else sorted(set(range(n // 2)) | set(c.grf_columns))
+    cols = np.array([len(c.grf_columns), *c.grf_columns, *need], dtype=np.int64)
     if SWEEP_LANES < 2:
         kernels["sweep_measures_serial"](
             c.rhs, c.grf, c.grf_batch, Y0, P, *a[:10], S, G, *a[10:], Y_max, M, info, work, cols)
@@ -692,13 +696,16 @@ def sweep(model, params: Mapping[str, object], t_end=0.3, *, dt=1e-4, rtol=1e-8,
     taken as vector operations (:mod:`runimpact.vecmath`), with the same
     method, steps and grid as :func:`simulate`.  For a model whose laws
     call no vector function (no base raised to two parameter exponents)
-    the numbers are :func:`simulate`'s to the bit.  Otherwise the vector
-    functions' last-place differences can move a step size in its last
-    place: in the tests' Liu & Nigg sweeps the GRF curves then agree to
-    5e-15 of the largest force, and the measures to 1e-9 (required).  A
-    grid instant that falls on a step's end within rounding may then be
-    read from the other step's dense output, a difference within the
-    integrator's accuracy (4e-11 of the peak force in one case seen).
+    the steps are :func:`simulate`'s to the bit, and so are the GRF
+    curves where :func:`simulate`'s ``outputs`` compute the GRF with the
+    same roundings as ``grf`` (for the two-dimensional spring-mass runner
+    they differ in the last place).  Otherwise the vector functions'
+    last-place differences move step sizes in their last place: in the
+    tests' Liu & Nigg sweeps the GRF curves then agree to 5e-15 of the
+    largest force and the measures to 1e-9 (required), but with a stiff law
+    an accept/reject decision can change and the runs then differ within
+    the integrator's accuracy (Klute & Berge's model: a few more or fewer
+    steps, the GRF within 4e-8 of its peak).
 
     Without ``executor`` the runs go to the compiled kernel in chunks of
     about a tenth of a second, on ``numba.get_num_threads()`` threads (set
