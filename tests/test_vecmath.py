@@ -141,7 +141,10 @@ def test_liu_nigg_batch_takes_one_log_and_two_exp_passes():
     assert c.batch_rows >= 3
     assert c.batch_source.count("_vlog_rows(") == 1
     assert c.batch_source.count("_vexp_rows(") == 2
-    assert c.batch_source.count("for i in range(m):") == 3
+    # three levels, the last also run exactly for the rows its fast loop flags
+    assert c.batch_source.count("for i in range(m):") == 4
+    body = c.batch_source[c.batch_source.index("def grf_batch"):]
+    assert body.count("_powlvf(") == 2 and body.count("_powlv(") == 2
     # A model without shared powers is one loop and no vector pass.
     one = compiled(ri.model("hopping-1d"))
     assert one.batch_rows == 0 and "_v" not in one.batch_source
@@ -198,12 +201,13 @@ _LANES = textwrap.dedent("""
 
     def _sweeps(model, params, t_end, **kw):
         out = []
-        for lanes in (1, 16, 5):
+        default = SIM.SWEEP_LANES
+        for lanes in (1, default, 5):
             SIM.SWEEP_LANES = lanes
             try:
                 out.append(ri.sweep(model, params, t_end, errors="ignore", **kw))
             finally:
-                SIM.SWEEP_LANES = 16
+                SIM.SWEEP_LANES = default
         return out
 
 

@@ -168,6 +168,21 @@ def _powlv(a, la, b, ea):
 
 def _powv(a, b):
     return a * 1.0 if b == 1.0 else _pow_call(a, b)
+
+
+def _powlvf(a, la, b, ea):
+    if b == 1.0:
+        return a * 1.0
+    e = b * la
+    return ea if (a > 0.0 and a < math.inf and e < 709.0) else math.nan
+
+
+def _powvf(a, b):
+    return a * 1.0 if b == 1.0 else math.nan
+
+
+def _powl_ok(a, la, b):
+    return b == 1.0 or (a > 0.0 and a < math.inf and b * la < 709.0)
 '''
 
 
@@ -279,7 +294,7 @@ def evaluate(y, p, outs, deriv):
 
 
 _HELPER_NAMES = ("_fmax", "_fmin", "_sign", "_heaviside", "_pow", "_logp", "_powl", "_logpv",
-                 "_powlv", "_powv")
+                 "_powlv", "_powv", "_powlvf", "_powvf", "_powl_ok")
 
 
 def helper_source(body: str) -> str:
@@ -479,6 +494,8 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
             rows[sym] = len(rows)
     per_row = list(ys) + (list(ps) if p_at is not None else [])
     index = {y: j for j, y in enumerate(ys)} | {p: k for k, p in enumerate(ps)}
+    n_rows = [len(rows)]            # and a flag row per level that has powers
+    fast = _FastStagedPrinter(printer._settings)
 
     def at(x):
         return y_at(index[x]) if x in set(ys) else p_at(index[x])
@@ -492,28 +509,56 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
         for _, sym, e in body:
             used |= sm.sympify(e).free_symbols
         defined = {sym for k, sym, _e in body if k == "temp"}
-        lines.append(f"{indent}for i in range(m):")
-        for x in per_row:
-            if x in used:
-                lines.append(f"{ind2}{x} = {at(x)}")
-        for x in sorted(used - defined - set(per_row), key=lambda x: x.name):
-            if x in rows:
-                lines.append(f"{ind2}{x} = W[{rows[x]}, i]")
-        for k, sym, e in body:
-            if k == "temp":
-                lines.append(f"{ind2}{sym} = {printer.doprint(e)}")
-                if sym in rows:
-                    lines.append(f"{ind2}W[{rows[sym]}, i] = {sym}")
-            elif k == "arg":
-                lines.append(f"{ind2}W[{rows[sym]}, i] = {printer.doprint(e)}")
-            else:
-                lines.append(f"{ind2}{sym} = {printer.doprint(e)}")
+        # A level whose statements raise to a parameter power (_powlv's or
+        # _powv's rarely taken ``**``) runs twice: a loop without the ``**``
+        # (``_powlvf``/``_powvf``, NaN there, so the compiler can vectorise
+        # it) that flags each row whose powers needed it, then the exact
+        # statements again for the flagged rows only.
+        powers = set()
+        for _, sym, e in body:
+            e = sm.sympify(e)
+            powers |= {("l", a) for a in e.atoms(PowLV)}
+            powers |= {("p", a) for a in e.atoms(sm.Pow) if not a.exp.is_Number}
+        if powers:
+            flag = n_rows[0]
+            n_rows[0] += 1
+        passes = [(fast, False), (printer, True)] if powers else [(printer, False)]
+        for pr, guarded in passes:
+            lines.append(f"{indent}for i in range(m):")
+            ind2 = indent + "    "
+            if guarded:
+                lines.append(f"{ind2}if W[{flag}, i] == 0.0:")
+                lines.append(f"{ind2}    continue")
+            for x in per_row:
+                if x in used:
+                    lines.append(f"{ind2}{x} = {at(x)}")
+            for x in sorted(used - defined - set(per_row), key=lambda x: x.name):
+                if x in rows:
+                    lines.append(f"{ind2}{x} = W[{rows[x]}, i]")
+            for k, sym, e in body:
+                if k == "temp":
+                    lines.append(f"{ind2}{sym} = {pr.doprint(e)}")
+                    if sym in rows:
+                        lines.append(f"{ind2}W[{rows[sym]}, i] = {sym}")
+                elif k == "arg":
+                    lines.append(f"{ind2}W[{rows[sym]}, i] = {pr.doprint(e)}")
+                else:
+                    lines.append(f"{ind2}{sym} = {pr.doprint(e)}")
+            if powers and not guarded:
+                oks = []
+                for kind, a in sorted(powers, key=sm.default_sort_key):
+                    if kind == "l":
+                        x, lx, ex, _ = (printer.doprint(v) for v in a.args)
+                        oks.append(f"_powl_ok({x}, {lx}, {ex})")
+                    else:
+                        oks.append(f"({printer.doprint(a.exp)}) == 1.0")
+                lines.append(f"{ind2}W[{flag}, i] = 0.0 if ({' and '.join(oks)}) else 1.0")
         for c in order:
             sym, arg = calls[c]
             if level[sym] == lv + 1:
                 r = rows[sym]
                 lines.append(f"{indent}{_VECTOR_CALLS[type(c)]}(W[{r}], W[{r}], m)")
-    return lines, len(rows)
+    return lines, n_rows[0]
 
 
 class _StagedPrinter(_NumbaPrinter):
@@ -523,6 +568,18 @@ class _StagedPrinter(_NumbaPrinter):
         if expr.exp.is_Number:
             return super()._print_Pow(expr, rational=rational)
         return f"_powv({self._print(expr.base)}, {self._print(expr.exp)})"
+
+
+class _FastStagedPrinter(_StagedPrinter):
+    """The staged printer without the ``**`` of parameter powers (``_powlvf``, ``_powvf``)."""
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.exp.is_Number:
+            return super()._print_Pow(expr, rational=rational)
+        return f"_powvf({self._print(expr.base)}, {self._print(expr.exp)})"
+
+    def _print_PowLV(self, expr):
+        return "_powlvf({}, {}, {}, {})".format(*(self._print(a) for a in expr.args))
 
 
 def _batch_symbols(system):

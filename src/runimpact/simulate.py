@@ -551,11 +551,12 @@ def _implausible(model, Y_max, cols, ok):
 
 #: Runs a sweep integrates together, per thread
 #: (:func:`runimpact.integrate.sweep_lanes_serial`); 1 runs them one at a
-#: time (:func:`runimpact.integrate.sweep_measures_serial`).  16 was the
-#: fastest of 8, 16 and 32 on this project's machine.  The results agree to
-#: the last few places whatever its value (to the bit with the scalar
-#: fallback of :mod:`runimpact.vecmath`).
-SWEEP_LANES = 16
+#: time (:func:`runimpact.integrate.sweep_measures_serial`).  32 was the
+#: fastest of 16, 32, 48 and 64 on this project's machine (the staged loops
+#: vectorise from 32 rows on).  The results agree to the last few places
+#: whatever its value (to the bit with the scalar fallback of
+#: :mod:`runimpact.vecmath`).
+SWEEP_LANES = 32
 
 
 def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
@@ -625,7 +626,8 @@ def _local_sweep(c, Y0, P, run, S, G, Y_max, M, info, progress):
         return b - a
 
     threads = max(1, int(numba.get_num_threads()))
-    first = min(runs, max(1, 2 * threads))
+    # (a first chunk of at least SWEEP_LANES runs, so that it fills the lanes)
+    first = min(runs, max(1, 2 * threads, int(SWEEP_LANES)))
     t0 = time.perf_counter()
     chunk(0, first)
     per_run = max(time.perf_counter() - t0, 1e-6) / first
