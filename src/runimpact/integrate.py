@@ -1166,6 +1166,15 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
     K0f, K1f, K2f = K[0].reshape(nL), K1.reshape(nL), K2.reshape(nL)
     K3f, K4f, K5f = K3.reshape(nL), K4.reshape(nL), K5.reshape(nL)
     hv = np.zeros(nL)
+    K6f = K[6].reshape(nL)
+    Q0f, Q1f, Q2f, Q3f = Q[0].reshape(nL), Q[1].reshape(nL), Q[2].reshape(nL), Q[3].reshape(nL)
+    qv = np.zeros(nL)
+    badv = np.zeros(nL)
+    e0, e1, e2, e3, e4, e5, e6 = _E[0], _E[1], _E[2], _E[3], _E[4], _E[5], _E[6]
+    p00, p20, p30, p40, p50, p60 = _P[0, 0], _P[2, 0], _P[3, 0], _P[4, 0], _P[5, 0], _P[6, 0]
+    p01, p21, p31, p41, p51, p61 = _P[0, 1], _P[2, 1], _P[3, 1], _P[4, 1], _P[5, 1], _P[6, 1]
+    p02, p22, p32, p42, p52, p62 = _P[0, 2], _P[2, 2], _P[3, 2], _P[4, 2], _P[5, 2], _P[6, 2]
+    p03, p23, p33, p43, p53, p63 = _P[0, 3], _P[2, 3], _P[3, 3], _P[4, 3], _P[5, 3], _P[6, 3]
     y = np.empty(n)
     y_tmp = np.empty(n)
     k0 = np.empty(n)
@@ -1181,7 +1190,6 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
     rows = np.empty((n, n_grid + 1))
     fin_l = np.ones(L, dtype=np.bool_)
     Er = np.zeros(L)
-    Qa = np.zeros(L)
     Qq = np.empty((4, n))
     err_exp = -1.0 / 5.0
     # Idle lanes compute with run 0's numbers (finite), never read.
@@ -1350,35 +1358,32 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
         for l in range(L):
             Tl[l] = tl[l] + hl[l]
         rhs_lanes(Tl, Yn, Pl, K6, L, lane_work)
-        # Error norms and dense-output polynomials of every lane, as vector
-        # loops over the lanes (each lane's numbers in _dopri5_core's order).
+        # Error norms and dense-output polynomials of every lane in one vector
+        # loop over the flat (state, lane) numbers (each number's sums in
+        # _dopri5_core's order), then each lane's sum of squares over its
+        # states, in state order.
+        for i in range(nL):
+            g0, g1, g2, g3, g4, g5, g6 = K0f[i], K1f[i], K2f[i], K3f[i], K4f[i], K5f[i], K6f[i]
+            h_ = hv[i]
+            er = (((((((0.0 + e0 * g0) + e1 * g1) + e2 * g2) + e3 * g3) + e4 * g4) + e5 * g5)
+                  + e6 * g6)
+            sc = atol + max(abs(Ylf[i]), abs(Ynf[i])) * rtol
+            q = (h_ * er) / sc
+            qv[i] = q * q
+            badv[i] = 0.0 if (np.isfinite(Ynf[i]) and np.isfinite(g6)) else 1.0
+            Q0f[i] = h_ * (((((g0 * p00 + g2 * p20) + g3 * p30) + g4 * p40) + g5 * p50) + g6 * p60)
+            Q1f[i] = h_ * (((((g0 * p01 + g2 * p21) + g3 * p31) + g4 * p41) + g5 * p51) + g6 * p61)
+            Q2f[i] = h_ * (((((g0 * p02 + g2 * p22) + g3 * p32) + g4 * p42) + g5 * p52) + g6 * p62)
+            Q3f[i] = h_ * (((((g0 * p03 + g2 * p23) + g3 * p33) + g4 * p43) + g5 * p53) + g6 * p63)
         for l in range(L):
             en_l[l] = 0.0
-            fin_l[l] = True
+            Er[l] = 0.0
         for j in range(n):
             for l in range(L):
-                Er[l] = 0.0
-            for r_ in range(7):
-                c = _E[r_]
-                for l in range(L):
-                    Er[l] += c * K[r_, j, l]
-            for l in range(L):
-                e = hl[l] * Er[l]
-                sc = atol + max(abs(Yl[j, l]), abs(Yn[j, l])) * rtol
-                fin_l[l] = fin_l[l] and np.isfinite(Yn[j, l]) and np.isfinite(K[6, j, l])
-                q = e / sc
-                en_l[l] += q * q
-        for k in range(4):
-            for j in range(n):
-                c0 = _P[0, k]
-                for l in range(L):
-                    Qa[l] = K[0, j, l] * c0
-                for i in range(2, 7):
-                    c = _P[i, k]
-                    for l in range(L):
-                        Qa[l] += K[i, j, l] * c
-                for l in range(L):
-                    Q[k, j, l] = hl[l] * Qa[l]
+                en_l[l] += qv[j * L + l]
+                Er[l] += badv[j * L + l]
+        for l in range(L):
+            fin_l[l] = Er[l] == 0.0
         # Every lane's GRF at the step's end.
         grf_lanes(Yn, Pl, f_l, L, lane_work)
         # Each lane's step: accepted or not, its grid rows, its end.
