@@ -200,14 +200,22 @@ _LANES = textwrap.dedent("""
 
 
     def _sweeps(model, params, t_end, **kw):
+        # (each sweep's largest coordinates, Y_max, kept as sweep.y_max: the
+        # lane kernel skips rows that cannot raise them)
         out = []
-        default = SIM.SWEEP_LANES
+        default, local = SIM.SWEEP_LANES, SIM._local_sweep
+
+        def spy(c, Y0, P, run, S, G, Y_max, M, info, progress):
+            local(c, Y0, P, run, S, G, Y_max, M, info, progress)
+            kept.append(Y_max.copy())
+
         for lanes in (1, default, 5):
-            SIM.SWEEP_LANES = lanes
+            SIM.SWEEP_LANES, SIM._local_sweep, kept = lanes, spy, []
             try:
                 out.append(ri.sweep(model, params, t_end, errors="ignore", **kw))
+                out[-1].y_max = kept[0]
             finally:
-                SIM.SWEEP_LANES = default
+                SIM.SWEEP_LANES, SIM._local_sweep = default, local
         return out
 
 
@@ -257,12 +265,14 @@ _LANES = textwrap.dedent("""
                     pairs.append((one.grf, other.grf))
                 if one.states is not None:
                     pairs.append((one.states, other.states))
+                pairs.append((one.y_max, other.y_max))
                 for a, b in pairs:
                     assert np.array_equal(np.isnan(a), np.isnan(b)), (model.name, kw)
                     if exact:
                         assert np.array_equal(a, b, equal_nan=True), (model.name, kw)
                     else:
-                        ok = ~np.isnan(a)
+                        ok = np.isfinite(a)
+                        assert np.array_equal(a[~ok], b[~ok], equal_nan=True), (model.name, kw)
                         scale = max(1.0, float(np.max(np.abs(a[ok])))) if ok.any() else 1.0
                         assert np.max(np.abs(a[ok] - b[ok]), initial=0.0) <= 1e-12 * scale, \
                             (model.name, kw)

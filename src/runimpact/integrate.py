@@ -154,6 +154,14 @@ _P = np.array([
 assert not _P[1].any()
 
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+#: An accepted step of the largest size h_max with an error norm below this
+#: is followed by another of h_max: the step factor
+#: min(_MAX_FACTOR, _SAFETY * en ** -0.2) is then at least 0.9 * 0.59 ** -0.2
+#: = 1.00015 (above 1 by far more than the power's and the product's
+#: roundings), so min(h * factor, h_max) = h_max, the same number without
+#: computing the power (most steps of a run limited by h_max).
+_EN_STAYS_AT_H_MAX = 0.59
+assert _SAFETY * _EN_STAYS_AT_H_MAX ** -0.2 > 1.0001 and _MAX_FACTOR > 1.0
 # The tableau's entries as scalars, for the lane kernel's written-out stage sums.
 (_A10,), (_A20, _A21), (_A30, _A31, _A32) = _A[1, :1], _A[2, :2], _A[3, :3]
 (_A40, _A41, _A42, _A43), (_A50, _A51, _A52, _A53, _A54) = _A[4, :4], _A[5, :5]
@@ -499,14 +507,17 @@ def _dopri5_core(rhs, grf, y0, p, t_end, dt_out, rtol, atol, h_max, max_steps, s
         for j in range(n):
             y[j] = y_new[j]
             K[0, j] = K[6, j]
-        if en == 0.0:
-            factor = _MAX_FACTOR
+        if h == h_max and en < _EN_STAYS_AT_H_MAX and not rejected:
+            h = h_max           # (what the factor below gives, without its power)
         else:
-            factor = min(_MAX_FACTOR, _SAFETY * en ** err_exp)
-        if rejected:
-            factor = min(1.0, factor)
+            if en == 0.0:
+                factor = _MAX_FACTOR
+            else:
+                factor = min(_MAX_FACTOR, _SAFETY * en ** err_exp)
+            if rejected:
+                factor = min(1.0, factor)
+            h = min(h * factor, h_max)
         rejected = False
-        h = min(h * factor, h_max)
     if store and status == 0 and t_out[i_out - 1] < t - 1e-12:
         if i_out >= t_out.shape[0]:
             status = _MORE_ROWS
@@ -1189,9 +1200,18 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
     th = np.empty(n_grid + 1)
     rows = np.empty((n, n_grid + 1))
     fin_l = np.ones(L, dtype=np.bool_)
+    acc_l = np.zeros(L, dtype=np.bool_)
     Er = np.zeros(L)
     Qq = np.empty((4, n))
     err_exp = -1.0 / 5.0
+    # The coordinates whose grid rows are read only for Y_max (not the GRF's
+    # entries; every row is needed with keep_states or an acceleration).
+    max_only = np.zeros(n, dtype=np.bool_)
+    if not keep_states and acc_col < 0:
+        for j in range(n // 2):
+            max_only[j] = True
+        for k in range(n_gc):
+            max_only[cols[1 + k]] = False
     # Idle lanes compute with run 0's numbers (finite), never read.
     for l in range(L):
         for j in range(n):
@@ -1386,7 +1406,11 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
             fin_l[l] = Er[l] == 0.0
         # Every lane's GRF at the step's end.
         grf_lanes(Yn, Pl, f_l, L, lane_work)
-        # Each lane's step: accepted or not, its grid rows, its end.
+        # Each lane's step: accepted or not, its grid rows, its end (the
+        # error norms' roots taken first, as a vector loop).
+        for l in range(L):
+            en_l[l] = np.sqrt(en_l[l] / n)
+            acc_l[l] = False
         for l in range(L):
             r = run_of[l]
             if r < 0:
@@ -1404,7 +1428,6 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                              keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
                              min_prominence, max_time, threshold, M_out, info, work)
                 continue
-            en = np.sqrt(en / n)
             if not np.isfinite(en):
                 hl[l] = h * 0.25
                 rejected[l] = True
@@ -1413,6 +1436,7 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                 hl[l] = h * max(_MIN_FACTOR, _SAFETY * en ** err_exp)
                 rejected[l] = True
                 continue
+            acc_l[l] = True
             t_new = t + h
             f_new = f_l[l]
             if f_new > pk0[l]:
@@ -1442,23 +1466,43 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
             elif f_new > 0.0:
                 in_contact[l] = True
             t_lim = t_stop if stop else t_new
-            # The step's grid rows: their thetas, then each state entry of
-            # all of them (a vector loop over the rows; per row the Horner
-            # rule of _dense).
+            # The step's grid rows: how many (the rows (io + q) dt <= lim,
+            # q = 0, 1, ...: the count _dopri5_core's loop reaches, found
+            # from an estimate, since the test is monotone in q), their
+            # thetas, then each state entry of all of them (vector loops
+            # over the rows; per row the numbers of _dopri5_core).
             io = i_out[l]
-            nr = 0
-            next_out = io * dt
-            while next_out <= t_lim + 1e-12 * dt and io + nr < n_out - 1:
-                theta = (next_out - t) / h
-                if theta > 1.0:
-                    theta = 1.0
-                th[nr] = theta
+            lim = t_lim + 1e-12 * dt
+            nr_max = n_out - 1 - io
+            nr = int(lim / dt) - io + 1 if lim / dt < 1e15 else nr_max
+            nr = max(0, min(nr, nr_max))
+            while nr > 0 and not ((io + nr - 1) * dt <= lim):
+                nr -= 1
+            while nr < nr_max and (io + nr) * dt <= lim:
                 nr += 1
-                next_out = (io + nr) * dt
             if nr > 0:
+                for q in range(nr):
+                    theta = ((io + q) * dt - t) / h
+                    th[q] = 1.0 if theta > 1.0 else theta
                 for jj in range(1 + n_gc, cols.shape[0]):      # the entries read below
                     j = cols[jj]
                     y_j, q0, q1, q2, q3 = Yl[j, l], Q[0, j, l], Q[1, j, l], Q[2, j, l], Q[3, j, l]
+                    if max_only[j]:
+                        # A coordinate read only for its largest value: its
+                        # rows are skipped when none can exceed that value
+                        # (|Q's rounding| <= 8 u (|y| + sum |q|) for theta in
+                        # [0, 1], far inside the margin), else folded in, in
+                        # row order.
+                        v = Y_max[r, j]
+                        a_q = abs(q0) + abs(q1) + abs(q2) + abs(q3)
+                        if y_j + a_q + 1e-14 * (abs(y_j) + a_q) < v:
+                            continue
+                        for q in range(nr):
+                            theta = th[q]
+                            v = max(v, y_j + theta * (q0 + theta * (q1 + theta * (
+                                q2 + theta * q3))))
+                        Y_max[r, j] = v
+                        continue
                     for q in range(nr):
                         theta = th[q]
                         rows[j, q] = y_j + theta * (q0 + theta * (q1 + theta * (
@@ -1468,6 +1512,8 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                     for q in range(nr):
                         grids[l, k, io + q] = rows[j, q]
                 for j in range(n // 2):
+                    if max_only[j]:
+                        continue
                     v = Y_max[r, j]
                     for q in range(nr):
                         v = max(v, rows[j, q])
@@ -1493,22 +1539,29 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                              min_prominence, max_time, threshold, M_out, info, work)
                 continue
             tl[l] = t_new
-            for j in range(n):
-                Yl[j, l] = Yn[j, l]
-                K[0, j, l] = K[6, j, l]
-            if en == 0.0:
-                factor = _MAX_FACTOR
+            if h == h_max and en < _EN_STAYS_AT_H_MAX and not rejected[l]:
+                hl[l] = h_max   # (as in _dopri5_core)
             else:
-                factor = min(_MAX_FACTOR, _SAFETY * en ** err_exp)
-            if rejected[l]:
-                factor = min(1.0, factor)
+                if en == 0.0:
+                    factor = _MAX_FACTOR
+                else:
+                    factor = min(_MAX_FACTOR, _SAFETY * en ** err_exp)
+                if rejected[l]:
+                    factor = min(1.0, factor)
+                hl[l] = min(h * factor, h_max)
             rejected[l] = False
-            hl[l] = min(h * factor, h_max)
             if not t_new < t_end:
                 run_of[l] = -1
                 _lane_finish(grf_batch, r, 0, nfev[l], io, pk0[l], grids[l], P, t_grid,
                              keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
                              min_prominence, max_time, threshold, M_out, info, work)
+        # The accepted steps' ends become their lanes' states (FSAL: the last
+        # stage is the next step's first), as vector loops over the lanes.
+        for j in range(n):
+            for l in range(L):
+                if acc_l[l]:
+                    Yl[j, l] = Yn[j, l]
+                    K[0, j, l] = K[6, j, l]
 
 
 # The sweep kernels are compiled (or loaded from Numba's disk cache) on first
