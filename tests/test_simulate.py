@@ -340,6 +340,26 @@ def test_liu_nigg_same_steps_as_scipy_rk45(shoe):
     np.testing.assert_allclose(lib.grf, F, rtol=0, atol=1e-9 * F.max())
 
 
+def test_a_step_at_h_max_with_a_small_error_norm_is_followed_by_h_max():
+    """The integrators skip the step factor's power when h == h_max and en < 0.59: the same number.
+
+    min(h * min(10, 0.9 en^-0.2), h_max) with h = h_max is h_max for every
+    error norm below the constant, from 0 and subnormals up to just under it,
+    and every step size; just above 0.9^5 = 0.59049 the factor is below 1.
+    """
+    from runimpact import integrate
+    limit = integrate._EN_STAYS_AT_H_MAX
+    ens = [0.0, 5e-324, 1e-310, 2.2e-308, 1e-300, 1e-30, 1e-12, 1e-6, 5.9e-6, 0.01, 0.3,
+           float(np.nextafter(limit, 0.0))] + list(np.linspace(0.0, limit, 4001)[1:-1])
+    for h in [5e-324, 1e-300, 1e-9, 1e-4, 1e-3, 0.1, 1.0, 1e300, 1.7e308]:
+        for en in ens:
+            assert en < limit
+            factor = (integrate._MAX_FACTOR if en == 0.0
+                      else min(integrate._MAX_FACTOR, integrate._SAFETY * en ** -0.2))
+            assert min(h * factor, h) == h, (h, en)
+    assert integrate._SAFETY * 0.5905 ** -0.2 < 1.0     # the constant is not arbitrary
+
+
 @pytest.mark.parametrize("shoe, peak_range, t_range", [
     ("hard", (880.0, 940.0), (0.0080, 0.0095)),      # ~910 N at 8.7 ms, not the published 1339 N
     ("soft", (640.0, 700.0), (0.0115, 0.0130)),      # ~668 N at 12.3 ms, not the published 1187 N

@@ -230,6 +230,8 @@ _LANES = textwrap.dedent("""
             (ln, sets, 0.3, dict(keep_states=True, keep_grf=False)),
             (ln, {k: v[:3] for k, v in sets.items()}, 0.3, dict(stop_at_takeoff=False)),
             (ln, sets, 0.3, dict(max_steps=40)),                     # every run fails (-1)
+            (ln, sets, 0.3, dict(max_steps=340, keep_grf=False)),  # about half fail (-1)
+            (ln, {k: v[:9] for k, v in sets.items()}, 0.02, dict(h_max=2e-5)),  # h_max << dt
             (ln, {"k1": [6e3, 5e4], "c1": [300.0, 1e5]}, 0.05, dict(dt=1e-3)),
             (ri.model("kim"), {"k1": rng.uniform(2e4, 6e4, 9)}, 0.3, {}),
             (ri.model("hopping-1d"), {"k_ver": rng.uniform(1e4, 4e4, 9)}, 0.5,
@@ -240,6 +242,9 @@ _LANES = textwrap.dedent("""
         from runimpact.simulate import compiled
         for model, params, t_end, kw in cases:
             one, *others = _sweeps(model, params, t_end, **kw)
+            if kw.get("max_steps") == 340:
+                # (runs that fail beside runs that end in the same lanes)
+                assert set(one.status.tolist()) == {-1, 0}, one.status
             c = compiled(model)
             # Without shared powers no vector function is called: the same bits.
             exact = same_bits or (c.batch_rows == 0 and c.lanes_rows == 0)

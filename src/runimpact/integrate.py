@@ -1201,6 +1201,9 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
     rows = np.empty((n, n_grid + 1))
     fin_l = np.ones(L, dtype=np.bool_)
     acc_l = np.zeros(L, dtype=np.bool_)
+    fin_r = np.full(L, -1, dtype=np.int64)
+    fin_st = np.zeros(L, dtype=np.int64)
+    fin_m = np.zeros(L, dtype=np.int64)
     Er = np.zeros(L)
     Qq = np.empty((4, n))
     err_exp = -1.0 / 5.0
@@ -1424,9 +1427,7 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                     hl[l] = h * 0.25
                     continue
                 run_of[l] = -1
-                _lane_finish(grf_batch, r, -3, nfev[l], i_out[l], pk0[l], grids[l], P, t_grid,
-                             keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
-                             min_prominence, max_time, threshold, M_out, info, work)
+                fin_r[l], fin_st[l], fin_m[l] = r, -3, i_out[l]
                 continue
             if not np.isfinite(en):
                 hl[l] = h * 0.25
@@ -1534,9 +1535,7 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
             i_out[l] = io
             if stop:
                 run_of[l] = -1
-                _lane_finish(grf_batch, r, 1, nfev[l], io, pk0[l], grids[l], P, t_grid,
-                             keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
-                             min_prominence, max_time, threshold, M_out, info, work)
+                fin_r[l], fin_st[l], fin_m[l] = r, 1, io
                 continue
             tl[l] = t_new
             if h == h_max and en < _EN_STAYS_AT_H_MAX and not rejected[l]:
@@ -1552,9 +1551,16 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
             rejected[l] = False
             if not t_new < t_end:
                 run_of[l] = -1
-                _lane_finish(grf_batch, r, 0, nfev[l], io, pk0[l], grids[l], P, t_grid,
-                             keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
+                fin_r[l], fin_st[l], fin_m[l] = r, 0, io
+        # The runs that ended at this step, measured (out of the loop above,
+        # which the compiler then keeps lighter; a lane keeps its grid, step
+        # count and peak until it is given its next run).
+        for l in range(L):
+            if fin_r[l] >= 0:
+                _lane_finish(grf_batch, fin_r[l], fin_st[l], nfev[l], fin_m[l], pk0[l], grids[l],
+                             P, t_grid, keep_grf, G_out, g_scratch, acc_col, accs[l], simulated,
                              min_prominence, max_time, threshold, M_out, info, work)
+                fin_r[l] = -1
         # The accepted steps' ends become their lanes' states (FSAL: the last
         # stage is the next step's first), as vector loops over the lanes.
         for j in range(n):
