@@ -352,11 +352,11 @@ def test_a_step_at_h_max_with_a_small_error_norm_is_followed_by_h_max():
     ens = [0.0, 5e-324, 1e-310, 2.2e-308, 1e-300, 1e-30, 1e-12, 1e-6, 5.9e-6, 0.01, 0.3,
            float(np.nextafter(limit, 0.0))] + list(np.linspace(0.0, limit, 4001)[1:-1])
     for h in [5e-324, 1e-300, 1e-9, 1e-4, 1e-3, 0.1, 1.0, 1e300, 1.7e308]:
-        for en in ens:
+        for en in map(float, ens):
             assert en < limit
             factor = (integrate._MAX_FACTOR if en == 0.0
                       else min(integrate._MAX_FACTOR, integrate._SAFETY * en ** -0.2))
-            assert min(h * factor, h) == h, (h, en)
+            assert min(h * factor, h) == h, (h, en)        # (h * factor may be inf)
     assert integrate._SAFETY * 0.5905 ** -0.2 < 1.0     # the constant is not arbitrary
 
 
