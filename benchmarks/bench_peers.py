@@ -38,7 +38,14 @@ diffrax
     (not timed: this favours diffrax).  Compilation is timed apart.  XLA
     runs a chunk on threads of its own; the chunks are also timed as many
     at a time as there are cores (on threads, since JAX releases the GIL),
-    and the wall ratio is taken against the faster of the two.
+    and the wall ratio is taken against the faster of the two.  The goal's
+    ratio is then measured interleaved: ``--repeat`` rounds of one library
+    sweep followed by one diffrax run of its faster way, so that both see
+    the same host, each after a pause of ``BENCH_SETTLE`` seconds (default
+    1; so that neither starts while the other's threads wind down: without
+    it the library's sweep right after diffrax measured up to 15 % slower);
+    the table gives the ratio of the minima and the median of the rounds'
+    ratios.
 
 baseline (optional, ``--baseline-src``)
     The library's sweep from another source tree (for instance the commit
@@ -73,6 +80,7 @@ SEED = 20261220
 V0 = 0.6
 CHUNK = 1000            # diffrax: sets per vmapped call (bounds the memory of the states)
 PEAK_TOL = 1e-4         # largest relative impact-peak difference accepted between implementations
+SETTLE = float(os.environ.get('BENCH_SETTLE', '1.0'))  # pause before each interleaved timing [s]
 SAME_TOL = 1e-9         # ... between two versions of the library (the same method, other roundings)
 
 
@@ -348,6 +356,22 @@ def main(argv=None):
         assert np.array_equal(G, G2)
         best_wall = min(dfx_wall, dfx2_wall)
         best_cpu = min(dfx_cpu, dfx2_cpu)
+        # Interleaved: one library sweep, then one diffrax run of its faster
+        # way, in turn, so that both see the same host (its speed drifts by
+        # tens of per cent over the minutes between the timings above).
+        workers = cores if dfx2_wall <= dfx_wall else 1
+        rounds = []
+        for _ in range(args.repeat):
+            time.sleep(SETTLE)
+            lw, lc, _ = timed(lambda: ri.sweep(model, sets, T_END, **opts), 1)
+            time.sleep(SETTLE)
+            dw, dc, _ = timed(lambda: run(*k, workers=workers), 1)
+            rounds.append((lw, lc, dw, dc))
+        rl = np.array(rounds)
+        i_wall = rl[:, 2].min() / rl[:, 0].min()
+        i_cpu = rl[:, 3].min() / rl[:, 1].min()
+        i_med_wall = float(np.median(rl[:, 2] / rl[:, 0]))
+        i_med_cpu = float(np.median(rl[:, 3] / rl[:, 1]))
         dfx_peak = np.array([np.nan if (p := metrics.impact_peak(grid, G[i], rule="simulated"))
                              is None else p.value for i in range(n)])
         dfx_diff = float(np.nanmax(np.abs(dfx_peak / lib_peak - 1)))
@@ -365,8 +389,14 @@ def main(argv=None):
             ("ratio diffrax / library (wall, diffrax's faster way)",
              f"{best_wall / lib_wall:.1f}x"),
             ("ratio diffrax / library (CPU, diffrax's cheaper way)", f"{best_cpu / lib_cpu:.1f}x"),
-            ("goal: >= 5x diffrax (wall and CPU)",
-             "met" if min(best_wall / lib_wall, best_cpu / lib_cpu) >= 5 else "not met"),
+            (f"interleaved, {args.repeat} rounds: library sweep, then diffrax's faster way "
+             f"({workers} chunk{'s' if workers > 1 else ''} at a time)",
+             f"library {rl[:, 0].min():.3f} s wall, {rl[:, 1].min():.2f} s CPU; diffrax "
+             f"{rl[:, 2].min():.2f} s wall, {rl[:, 3].min():.2f} s CPU (minima)"),
+            ("ratio diffrax / library, interleaved (of the minima; median of the rounds)",
+             f"wall {i_wall:.1f}x ({i_med_wall:.1f}x), CPU {i_cpu:.1f}x ({i_med_cpu:.1f}x)"),
+            ("goal: >= 5x diffrax (wall and CPU, interleaved)",
+             "met" if min(i_wall, i_cpu) >= 5 else "not met"),
             ("largest impact-peak difference, diffrax vs library",
              f"{dfx_diff:.1e} (relative); same runs with an impact peak: {same_found}"),
         ]
