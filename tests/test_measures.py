@@ -116,6 +116,37 @@ def test_kernels_find_the_maxima_and_prominences_of_scipy():
     assert checked > 300
 
 
+def test_early_prominence_test_and_block_scans_give_the_plain_answers():
+    """prominent() stops its walks early, run_end() and first_equal() skip blocks of
+    samples: each gives the answer of the plain definition, at the boundaries too
+    (a threshold equal to the prominence, or one ulp above it; NaN samples)."""
+    rng = np.random.default_rng(8)
+    tested = blocks = 0
+    for t, f in _random_curves(250, seed=7):
+        n = f.size
+        peaks, _ = signal.find_peaks(f)
+        for p, pr in zip(peaks, signal.peak_prominences(f, peaks)[0] if peaks.size else []):
+            for thr in (0.0, np.finfo(float).tiny, pr, np.nextafter(pr, np.inf), 0.5 * pr,
+                        np.inf, np.nan):
+                assert integrate.prominent(f, n, int(p), thr) == bool(pr >= thr)
+                tested += 1
+        g = f.copy()
+        if n > 5 and rng.random() < 0.5:
+            g[rng.integers(0, n, 3)] = np.nan
+        for level in (float(np.nanmedian(g)), float(np.nanmin(g)) - 1.0, float(np.nanmax(g))):
+            for start in {0, n // 3, n - 1, n}:
+                for above in (True, False):
+                    j = start
+                    while j < n and bool(g[j] > level) == above:
+                        j += 1
+                    assert integrate.run_end(g, start, n, level, above) == j
+                    blocks += j - start >= 64
+        for v in (f[int(np.argmax(f))], f[0], f[-1], f[n // 2], np.nan, -np.inf):
+            hits = np.flatnonzero(f == v)
+            assert integrate.first_equal(f, n, v) == (int(hits[0]) if hits.size else -1)
+    assert tested > 1000 and blocks > 100
+
+
 def test_kernels_compute_numpy_gradient_and_the_stance_definitions():
     for t, f in _random_curves(200, seed=5):
         n = f.size
@@ -279,8 +310,9 @@ def test_sweep_on_a_dask_local_cluster_equals_the_local_sweep(ln_sweep):
 
 
 def test_curve_measures_equal_the_definitions_on_curves_with_plateaus():
-    """curve_measures' shortcuts (one pass for the maximum and minimum, the two stance
-    scans merged, the active-peak scan resumed after the impact peak) give the
+    """curve_measures' shortcuts (the maximum and minimum from eight running extremes,
+    the two stance scans merged, one scan of the maxima for the impact peak's
+    check and the active peak) give the
     definitions' numbers on curves with plateaus and ties."""
     names = integrate.MEASURES
     checked = flat_impact = 0

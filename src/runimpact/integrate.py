@@ -669,6 +669,38 @@ def prominence(x, m, peak):
     return v - max(left_min, right_min)
 
 
+@_jit(types.boolean(_vec, _i64, _i64, _f64), error_model="numpy")
+def prominent(x, m, peak, thr):
+    """Whether ``prominence(x, m, peak) >= thr``, with walks that stop early.
+
+    The same answer for every input: rounding of ``v - a`` is monotone in
+    ``a``, so ``v - max(left_min, right_min) >= thr`` holds exactly when
+    ``v - left_min >= thr`` and ``v - right_min >= thr``, and
+    ``v - left_min >= thr`` exactly when some sample ``x[i]`` of the left
+    walk has ``v - x[i] >= thr`` (``left_min`` is one of them); likewise on
+    the right.  Each walk stops at its first such sample, so a tall peak
+    costs a few samples, not two walks to the curve's ends.  (NaN and
+    infinities answer as :func:`prominence` does: a NaN peak or threshold
+    never passes, and ``inf - inf`` fails like the NaN prominence it makes.)
+    """
+    v = x[peak]
+    i = peak
+    found = False
+    while i >= 0 and x[i] <= v:
+        if v - x[i] >= thr:
+            found = True
+            break
+        i -= 1
+    if not found:
+        return False
+    i = peak
+    while i <= m - 1 and x[i] <= v:
+        if v - x[i] >= thr:
+            return True
+        i += 1
+    return False
+
+
 @_jit(_i64(_vec, _i64), error_model="numpy")
 def argmax(x, m):
     """Index of the first largest value of ``x[:m]`` (``numpy.argmax``; NaN wins)."""
@@ -681,9 +713,30 @@ def argmax(x, m):
     return best
 
 
-@_jit(_i64(_vec, _vec, _i64, _i64, types.boolean, _f64, _f64), error_model="numpy")
-def _impact_index(t, f, m, i_top, simulated, min_prominence, max_time):
-    """:func:`impact_index` given ``i_top = argmax(f, m)``."""
+@_jit(_i64(_vec, _i64, _i64, _i64, _f64), error_model="numpy")
+def _best_maximum(f, m, pos, after, thr):
+    """The highest local maximum of ``f[:m]`` after index ``after`` whose
+    prominence is at least ``thr`` (the first of equals), scanning the
+    maxima from ``pos`` (:func:`next_maximum`); -1 for none."""
+    best = -1
+    while True:
+        pk, pos = next_maximum(f, m, pos)
+        if pk < 0:
+            return best
+        # (the cheap tests first: the same answer)
+        if pk > after and (best < 0 or f[pk] > f[best]) and prominent(f, m, pk, thr):
+            best = pk
+
+
+@_jit(types.UniTuple(_i64, 2)(_vec, _vec, _i64, _i64, types.boolean, _f64, _f64),
+      error_model="numpy")
+def _impact_scan(t, f, m, i_top, simulated, min_prominence, max_time):
+    """``(impact, best)`` given ``i_top = argmax(f, m)``: :func:`impact_index`,
+    and the highest maximum after the first prominent one that passes the
+    same threshold (:func:`_best_maximum`, -1 for none).  When there is an
+    impact peak, ``best`` is the active peak's candidate (:func:`_active_from`):
+    the maxima scanned on from where the first one ended are those
+    :func:`next_maximum` finds from ``impact + 1``."""
     fmax = f[i_top]
     thr = max(min_prominence * fmax, _TINY)
     first = -1
@@ -691,22 +744,18 @@ def _impact_index(t, f, m, i_top, simulated, min_prominence, max_time):
     while True:
         pk, pos = next_maximum(f, m, pos)
         if pk < 0:
-            return -1
-        if prominence(f, m, pk) >= thr:
+            return -1, -1
+        if prominent(f, m, pk, thr):
             first = pk
             break
+    best = _best_maximum(f, m, pos, first, thr)
     if t[first] - t[0] > max_time:
-        return -1
+        return -1, best
     if first < i_top and f[first] < fmax:
-        return first
-    if simulated:
-        while True:
-            pk, pos = next_maximum(f, m, pos)
-            if pk < 0:
-                return -1
-            if prominence(f, m, pk) >= thr:
-                return first
-    return -1
+        return first, best
+    if simulated and best >= 0:      # (followed by another prominent maximum)
+        return first, best
+    return -1, best
 
 
 @_jit(_i64(_vec, _vec, _i64, types.boolean, _f64, _f64), error_model="numpy")
@@ -719,25 +768,15 @@ def impact_index(t, f, m, simulated, min_prominence, max_time):
     ``t[0]`` (``inf``: no limit), before and below the global maximum; or,
     with ``simulated``, followed by another such maximum.
     """
-    return _impact_index(t, f, m, argmax(f, m), simulated, min_prominence, max_time)
+    return _impact_scan(t, f, m, argmax(f, m), simulated, min_prominence, max_time)[0]
 
 
-@_jit(_i64(_vec, _i64, _i64, _i64, _f64, _i64), error_model="numpy")
-def _active_index(f, m, i_top, impact, min_prominence, start):
-    """:func:`active_index` given ``i_top = argmax(f, m)``, scanning the maxima
-    from ``start`` (1, or ``impact + 1`` when ``impact`` is a maximum that
-    :func:`next_maximum` returned: the maxima after it are the same)."""
+@_jit(_i64(_vec, _i64, _i64, _i64, _i64), error_model="numpy")
+def _active_from(f, m, i_top, impact, best):
+    """:func:`active_index` given ``i_top = argmax(f, m)`` and ``best``, the
+    highest prominent maximum after ``impact`` (:func:`_best_maximum`)."""
     if impact < 0:
         return i_top
-    thr = max(min_prominence * f[i_top], _TINY)
-    best = -1
-    pos = start
-    while True:
-        pk, pos = next_maximum(f, m, pos)
-        if pk < 0:
-            break
-        if pk > impact and prominence(f, m, pk) >= thr and (best < 0 or f[pk] > f[best]):
-            best = pk
     if best >= 0:
         return best
     if impact + 1 < m:
@@ -757,7 +796,37 @@ def active_index(f, m, impact, min_prominence):
     highest maximum after it whose prominence passes the impact peak's
     threshold, or, if there is none, the largest sample after it.
     """
-    return _active_index(f, m, argmax(f, m), impact, min_prominence, 1)
+    i_top = argmax(f, m)
+    if impact < 0:
+        return i_top
+    # (the maxima after impact scanned from the start: impact may be any
+    # index, inside a flat run whose middle lies after it)
+    thr = max(min_prominence * f[i_top], _TINY)
+    return _active_from(f, m, i_top, impact, _best_maximum(f, m, 1, impact, thr))
+
+
+@_jit(types.UniTuple(_f64, 2)(_vec, _i64), error_model="numpy")
+def _extremes(f, m):
+    """``(max, min)`` of a NaN-free ``f[:m]`` (``m >= 1``), with eight running
+    extremes of each kind that do not wait on one another."""
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = f[0]
+    b0 = b1 = b2 = b3 = b4 = b5 = b6 = b7 = f[0]
+    i = 0
+    while i + 8 <= m:
+        v0, v1, v2, v3 = f[i], f[i + 1], f[i + 2], f[i + 3]
+        v4, v5, v6, v7 = f[i + 4], f[i + 5], f[i + 6], f[i + 7]
+        a0, a1, a2, a3 = max(a0, v0), max(a1, v1), max(a2, v2), max(a3, v3)
+        a4, a5, a6, a7 = max(a4, v4), max(a5, v5), max(a6, v6), max(a7, v7)
+        b0, b1, b2, b3 = min(b0, v0), min(b1, v1), min(b2, v2), min(b3, v3)
+        b4, b5, b6, b7 = min(b4, v4), min(b5, v5), min(b6, v6), min(b7, v7)
+        i += 8
+    top = max(max(max(a0, a1), max(a2, a3)), max(max(a4, a5), max(a6, a7)))
+    low = min(min(min(b0, b1), min(b2, b3)), min(min(b4, b5), min(b6, b7)))
+    while i < m:
+        top = max(top, f[i])
+        low = min(low, f[i])
+        i += 1
+    return top, low
 
 
 @_jit(_f64(_vec, _vec, _i64, _i64), error_model="numpy")
@@ -823,6 +892,51 @@ def loading_rate_20_80(t, f, peak):
     return (hi - lo) / (crossing_up(t, f, hi, peak) - crossing_up(t, f, lo, peak))
 
 
+#: Samples a block scan (:func:`run_end`, :func:`first_equal`) tests at once.
+_BLOCK = 64
+
+
+@_jit(_i64(_vec, _i64, _i64, _f64, types.boolean), error_model="numpy")
+def run_end(f, i, m, level, above):
+    """The first index ``j >= i`` of ``f[:m]`` where ``f[j] > level`` is not
+    ``above`` (``m`` if there is none).
+
+    Blocks of :data:`_BLOCK` samples wholly on the run's side are skipped by
+    counting them in a vector loop (unsigned indices: no negative-index
+    wraparound to stop it vectorising); the block that ends the run is
+    scanned sample by sample.  NaN is never above ``level``.
+    """
+    while i + _BLOCK <= m:
+        c = 0
+        for k in range(i, i + _BLOCK):
+            c += (f[np.uint64(k)] > level) == above
+        if c < _BLOCK:
+            break
+        i += _BLOCK
+    while i < m and (f[i] > level) == above:
+        i += 1
+    return i
+
+
+@_jit(_i64(_vec, _i64, _f64), error_model="numpy")
+def first_equal(f, m, v):
+    """The first index ``i`` of ``f[:m]`` with ``f[i] == v`` (-1 if none), by
+    blocks as :func:`run_end`."""
+    i = 0
+    while i + _BLOCK <= m:
+        c = 0
+        for k in range(i, i + _BLOCK):
+            c += f[np.uint64(k)] == v
+        if c > 0:
+            break
+        i += _BLOCK
+    while i < m:
+        if f[i] == v:
+            return i
+        i += 1
+    return -1
+
+
 @_jit(_f64(_vec, _vec, _i64, _i64, _i64, _f64), error_model="numpy")
 def _level_crossing(t, f, i_below, i_above, m, level):
     fa = f[i_below]
@@ -844,8 +958,7 @@ def _longest_above_both(t, f, m, level):
     while i < m:
         if f[i] > level:
             a = i
-            while i < m and f[i] > level:
-                i += 1
+            i = run_end(f, i, m, level, True)
             b = i
             t_on = t[0] if a == 0 else _level_crossing(t, f, a - 1, a, m, level)
             t_off = t[m - 1] if b == m else _level_crossing(t, f, b, b - 1, m, level)
@@ -857,7 +970,7 @@ def _longest_above_both(t, f, m, level):
                 best_i = d_i
             found = True
         else:
-            i += 1
+            i = run_end(f, i, m, level, False)
     return best_p, best_i
 
 
@@ -910,17 +1023,16 @@ def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, thres
         out[k] = np.nan
     if m < 2:
         return
-    # One pass: finite, first largest (argmax of a finite curve) and smallest.
-    i_top = 0
-    fmin = f[0]
+    # Finite (counted in a vector loop), the largest and smallest values, and
+    # the first index of the largest (argmax of a finite curve: the first
+    # sample equal to it, +0 and -0 being equal).
+    bad = 0
     for i in range(m):
-        v = f[i]
-        if not np.isfinite(v):
-            return
-        if v > f[i_top]:
-            i_top = i
-        if v < fmin:
-            fmin = v
+        bad += not np.isfinite(f[i])
+    if bad:
+        return
+    top, fmin = _extremes(f, m)
+    i_top = first_equal(f, m, top)
     if has_a:
         ok = True
         for i in range(m):
@@ -946,8 +1058,8 @@ def curve_measures(t, f, m, a, has_a, simulated, min_prominence, max_time, thres
     if plain > MAX_STANCE_TIME:
         return
     out[_ST] = stance
-    ip = _impact_index(t, f, m, i_top, simulated, min_prominence, max_time)
-    ap = _active_index(f, m, i_top, ip, min_prominence, ip + 1 if ip > 0 else 1)
+    ip, best = _impact_scan(t, f, m, i_top, simulated, min_prominence, max_time)
+    ap = _active_from(f, m, i_top, ip, best)
     out[_AP] = f[ap]
     out[_AT] = t[ap] - t[0]
     if ip > 0:
@@ -1508,10 +1620,14 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                         theta = th[q]
                         rows[j, q] = y_j + theta * (q0 + theta * (q1 + theta * (
                             q2 + theta * q3)))
+                # (the grid index as an unsigned integer: without the
+                # negative-index wraparound its copies are contiguous vector
+                # stores, not scatters)
+                io_u = np.uint64(io)
                 for k in range(n_gc):
                     j = cols[1 + k]
                     for q in range(nr):
-                        grids[l, k, io + q] = rows[j, q]
+                        grids[l, k, io_u + np.uint64(q)] = rows[j, q]
                 for j in range(n // 2):
                     if max_only[j]:
                         continue
@@ -1527,10 +1643,10 @@ def sweep_lanes_serial(rhs, grf, rhs_lanes, grf_lanes, grf_batch, Y0, P, t_grid,
                             y_tmp[j] = rows[j, q]
                         if keep_states:
                             for j in range(n):
-                                S_out[r, io + q, j] = y_tmp[j]
+                                S_out[r, io_u + np.uint64(q), j] = y_tmp[j]
                         if acc_col >= 0:
                             rhs(0.0, y_tmp, pq, d_g)
-                            accs[l, io + q] = d_g[acc_col]
+                            accs[l, io_u + np.uint64(q)] = d_g[acc_col]
                 io += nr
             i_out[l] = io
             if stop:
