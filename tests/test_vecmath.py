@@ -300,6 +300,9 @@ _LANES = textwrap.dedent("""
                 a * pos ** (sm.Float(1.5) * b) + c * pos ** b,        # a scaled exponent
                 a * pos ** (b * d) + c * pos ** e + k * pos ** (b + d),
                 a * pos ** b + c * pos ** d + k * sm.Abs(x2) ** b + k * sm.Abs(x2) ** d,
+                # a plain base (recomputed by each loop that reads it) under
+                # shared powers, and in a product of the first loop
+                a * (x2 - x1) ** b + c * (x2 - x1) ** d + k * (x2 - x1) * v1 * v2,
                 k * 1.0 + c]                                          # no state
         rng = np.random.default_rng(0)
         Y = np.hstack([rng.uniform(-0.03, 0.01, (200, 2)), rng.uniform(-2, 2, (200, 2))])

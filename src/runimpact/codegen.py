@@ -426,11 +426,16 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
     elimination) becomes a row of the workspace ``W``: a loop over the
     rows writes its argument there, one call of :mod:`runimpact.vecmath`
     takes the function of the whole row, and a later loop reads it.  A
-    value's *level* is the number of such passes it waits for; the loop of
-    level L computes the values of level L, storing in ``W`` those a later
-    loop reads.  Each value is computed with the same operations as in the
-    scalar functions, so the results differ from theirs only by the vector
-    functions' last-place differences (none with the scalar fallback).
+    value's *level* is the number of such passes it waits for.  Each level
+    has up to two loops: one writes the workspace rows (the next calls'
+    arguments, and the values of the level a later loop reads), the other
+    the targets.  Each loop computes the values it needs; one of level 0
+    that is plain arithmetic is computed again by each loop that reads it,
+    not stored, so that every loop writes few rows.  Each value is computed
+    with the same operations as in the scalar functions (a value computed
+    twice is the same number), so the results differ from theirs only by
+    the vector functions' last-place differences (none with the scalar
+    fallback).
 
     ``y_at(j)`` is the text of state ``j`` of row ``i`` (``"Y[i, 3]"``);
     ``p_at(k)``, if given, that of parameter ``k`` of row ``i`` (parameters
@@ -483,18 +488,71 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
     for tgt, e in zip(targets, finals):
         stmts.append((level_of(e), "out", tgt, e))
     top = max(lv for lv, *_ in stmts)
-    # Workspace rows: one per call, one per temp read at a later level.
-    uses = {}
-    for lv, kind, sym, e in stmts:
-        for x in sm.sympify(e).free_symbols:
-            uses.setdefault(x, set()).add(lv)
+
+    def powers_of(e):
+        e = sm.sympify(e)
+        return ({("l", a) for a in e.atoms(PowLV)}
+                | {("p", a) for a in e.atoms(sm.Pow) if not a.exp.is_Number})
+
+    temp_of = {sym: e for lv, kind, sym, e in stmts if kind == "temp"}
+    level_t = {sym: lv for lv, kind, sym, e in stmts if kind == "temp"}
+    rank = {sym: k for k, (lv, kind, sym, e) in enumerate(stmts)}
+    # A temp of level 0 that is plain arithmetic (sums, products, integer
+    # powers) is recomputed in each loop that reads it rather than kept in a
+    # workspace row: a loop that writes few rows is one the compiler
+    # vectorises (it checks each row a loop writes against those it reads
+    # for overlap, and gives up past a few such checks).  (Recomputed
+    # branches such as Max's were seen to stop a loop vectorising.)
+    def plain(e):
+        return all(isinstance(a, (sm.Add, sm.Mul, sm.Symbol, sm.Number))
+                   or (isinstance(a, sm.Pow) and a.exp.is_Integer)
+                   for a in sm.preorder_traversal(sm.sympify(e)))
+
+    recompute = {v for v, e in temp_of.items() if level_t[v] == 0 and plain(e)}
+
+    def closure(exprs, lv):
+        """The temps a loop of level ``lv`` computing ``exprs`` computes: those
+        of its level and the recomputed ones, with all they need, in order."""
+        need, stack = set(), [x for e in exprs for x in sm.sympify(e).free_symbols]
+        while stack:
+            x = stack.pop()
+            if x in temp_of and x not in need and (level_t[x] == lv or x in recompute):
+                need.add(x)
+                stack.extend(sm.sympify(temp_of[x]).free_symbols)
+        return sorted(need, key=rank.get)
+
+    # Per level two kinds of loop: one writes the workspace rows (the vector
+    # calls' arguments, and the temps later loops read), one the targets;
+    # each computes the temps it needs.  Levels are settled from the top
+    # down, since a loop's reads decide which earlier temps are stored.
+    units = {}          # level -> [(statements, temps computed)]
+    stored = set()
+    for lv in range(top, -1, -1):
+        args = [(k, sym, e) for l_, k, sym, e in stmts if l_ == lv and k == "arg"]
+        keep = [(k, sym, e) for l_, k, sym, e in stmts
+                if l_ == lv and k == "temp" and sym in stored]
+        outs = [(k, sym, e) for l_, k, sym, e in stmts if l_ == lv and k == "out"]
+        units[lv] = []
+        for group in (args + keep, outs):
+            if not group:
+                continue
+            comp = closure([e for k, sym, e in group] + [sym for k, sym, e in group
+                                                        if k == "temp"], lv)
+            units[lv].append((group, comp))
+            for v in comp:
+                for x in sm.sympify(temp_of[v]).free_symbols:
+                    if x in temp_of and x not in comp:
+                        stored.add(x)
+            for k, sym, e in group:
+                for x in sm.sympify(e).free_symbols:
+                    if x in temp_of and x not in comp:
+                        stored.add(x)
     rows = {calls[c][0]: k for k, c in enumerate(order)}
-    for lv, kind, sym, e in stmts:
-        if kind == "temp" and any(u > lv for u in uses.get(sym, ())):
-            rows[sym] = len(rows)
+    for v in sorted(stored, key=rank.get):
+        rows[v] = len(rows)
     per_row = list(ys) + (list(ps) if p_at is not None else [])
     index = {y: j for j, y in enumerate(ys)} | {p: k for k, p in enumerate(ps)}
-    n_rows = [len(rows)]            # and a flag row per level that has powers
+    n_rows = [len(rows)]            # and a flag row per loop that has powers
     fast = _FastStagedPrinter(printer._settings)
 
     def at(x):
@@ -502,57 +560,54 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
     lines = []
     ind2 = indent + "    "
     for lv in range(top + 1):
-        body = [(k, sym, e) for l_, k, sym, e in stmts if l_ == lv]
-        if not body:
-            continue
-        used = set()
-        for _, sym, e in body:
-            used |= sm.sympify(e).free_symbols
-        defined = {sym for k, sym, _e in body if k == "temp"}
-        # A level whose statements raise to a parameter power (_powlv's or
-        # _powv's rarely taken ``**``) runs twice: a loop without the ``**``
-        # (``_powlvf``/``_powvf``, NaN there, so the compiler can vectorise
-        # it) that flags each row whose powers needed it, then the exact
-        # statements again for the flagged rows only.
-        powers = set()
-        for _, sym, e in body:
-            e = sm.sympify(e)
-            powers |= {("l", a) for a in e.atoms(PowLV)}
-            powers |= {("p", a) for a in e.atoms(sm.Pow) if not a.exp.is_Number}
-        if powers:
-            flag = n_rows[0]
-            n_rows[0] += 1
-        passes = [(fast, False), (printer, True)] if powers else [(printer, False)]
-        for pr, guarded in passes:
-            lines.append(f"{indent}for i in range(m):")
-            ind2 = indent + "    "
-            if guarded:
-                lines.append(f"{ind2}if W[{flag}, i] == 0.0:")
-                lines.append(f"{ind2}    continue")
-            for x in per_row:
-                if x in used:
-                    lines.append(f"{ind2}{x} = {at(x)}")
-            for x in sorted(used - defined - set(per_row), key=lambda x: x.name):
-                if x in rows:
-                    lines.append(f"{ind2}{x} = W[{rows[x]}, i]")
-            for k, sym, e in body:
-                if k == "temp":
-                    lines.append(f"{ind2}{sym} = {pr.doprint(e)}")
-                    if sym in rows:
-                        lines.append(f"{ind2}W[{rows[sym]}, i] = {sym}")
-                elif k == "arg":
-                    lines.append(f"{ind2}W[{rows[sym]}, i] = {pr.doprint(e)}")
-                else:
-                    lines.append(f"{ind2}{sym} = {pr.doprint(e)}")
-            if powers and not guarded:
-                oks = []
-                for kind, a in sorted(powers, key=sm.default_sort_key):
-                    if kind == "l":
-                        x, lx, ex, _ = (printer.doprint(v) for v in a.args)
-                        oks.append(f"_powl_ok({x}, {lx}, {ex})")
+        for group, comp in units[lv]:
+            body = [("temp", v, temp_of[v]) for v in comp]
+            body += [(k, sym, e) for k, sym, e in group if k != "temp"]
+            used = set()
+            for _, sym, e in body:
+                used |= sm.sympify(e).free_symbols
+            defined = set(comp)
+            # A loop whose statements raise to a parameter power (_powlv's or
+            # _powv's rarely taken ``**``) runs twice: a loop without the
+            # ``**`` (``_powlvf``/``_powvf``, NaN there, so the compiler can
+            # vectorise it) that flags each row whose powers needed it, then
+            # the exact statements again for the flagged rows only.
+            powers = set()
+            for _, sym, e in body:
+                powers |= powers_of(e)
+            if powers:
+                flag = n_rows[0]
+                n_rows[0] += 1
+            passes = [(fast, False), (printer, True)] if powers else [(printer, False)]
+            for pr, guarded in passes:
+                lines.append(f"{indent}for i in range(m):")
+                if guarded:
+                    lines.append(f"{ind2}if W[{flag}, i] == 0.0:")
+                    lines.append(f"{ind2}    continue")
+                for x in per_row:
+                    if x in used:
+                        lines.append(f"{ind2}{x} = {at(x)}")
+                for x in sorted(used - defined - set(per_row), key=lambda x: x.name):
+                    if x in rows:
+                        lines.append(f"{ind2}{x} = W[{rows[x]}, i]")
+                for k, sym, e in body:
+                    if k == "temp":
+                        lines.append(f"{ind2}{sym} = {pr.doprint(e)}")
+                        if sym in rows and level_t[sym] == lv:
+                            lines.append(f"{ind2}W[{rows[sym]}, i] = {sym}")
+                    elif k == "arg":
+                        lines.append(f"{ind2}W[{rows[sym]}, i] = {pr.doprint(e)}")
                     else:
-                        oks.append(f"({printer.doprint(a.exp)}) == 1.0")
-                lines.append(f"{ind2}W[{flag}, i] = 0.0 if ({' and '.join(oks)}) else 1.0")
+                        lines.append(f"{ind2}{sym} = {pr.doprint(e)}")
+                if powers and not guarded:
+                    oks = []
+                    for kind, a in sorted(powers, key=sm.default_sort_key):
+                        if kind == "l":
+                            x, lx, ex, _ = (printer.doprint(v) for v in a.args)
+                            oks.append(f"_powl_ok({x}, {lx}, {ex})")
+                        else:
+                            oks.append(f"({printer.doprint(a.exp)}) == 1.0")
+                    lines.append(f"{ind2}W[{flag}, i] = 0.0 if ({' and '.join(oks)}) else 1.0")
         for c in order:
             sym, arg = calls[c]
             if level[sym] == lv + 1:
