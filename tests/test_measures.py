@@ -116,10 +116,34 @@ def test_kernels_find_the_maxima_and_prominences_of_scipy():
     assert checked > 300
 
 
+def _plain_next_maximum(x, m, i):
+    """next_maximum without its block skipping (the scan of scipy's _local_maxima_1d)."""
+    i_max = m - 1
+    while i < i_max:
+        if x[i - 1] < x[i]:
+            i_ahead = i + 1
+            while i_ahead < i_max and x[i_ahead] == x[i]:
+                i_ahead += 1
+            if x[i_ahead] < x[i]:
+                return (i + i_ahead - 1) // 2, i_ahead + 1
+        i += 1
+    return -1, m
+
+
+def _maxima(scan, x):
+    got, pos = [], 1
+    while True:
+        pk, pos = scan(x, x.size, pos)
+        if pk < 0:
+            return got
+        got.append(int(pk))
+
+
 def test_early_prominence_test_and_block_scans_give_the_plain_answers():
-    """prominent() stops its walks early, run_end() and first_equal() skip blocks of
-    samples: each gives the answer of the plain definition, at the boundaries too
-    (a threshold equal to the prominence, or one ulp above it; NaN samples)."""
+    """prominent() stops its walks early, next_maximum(), run_end() and first_equal()
+    skip blocks of samples, _largest() keeps eight running maxima: each gives the answer of the plain definition, at the
+    boundaries too (a threshold equal to the prominence, or one ulp above it; NaN
+    samples)."""
     rng = np.random.default_rng(8)
     tested = blocks = 0
     for t, f in _random_curves(250, seed=7):
@@ -133,6 +157,7 @@ def test_early_prominence_test_and_block_scans_give_the_plain_answers():
         g = f.copy()
         if n > 5 and rng.random() < 0.5:
             g[rng.integers(0, n, 3)] = np.nan
+        assert _maxima(integrate.next_maximum, g) == _maxima(_plain_next_maximum, g)
         for level in (float(np.nanmedian(g)), float(np.nanmin(g)) - 1.0, float(np.nanmax(g))):
             for start in {0, n // 3, n - 1, n}:
                 for above in (True, False):
@@ -141,6 +166,12 @@ def test_early_prominence_test_and_block_scans_give_the_plain_answers():
                         j += 1
                     assert integrate.run_end(g, start, n, level, above) == j
                     blocks += j - start >= 64
+        for h in (g, -np.abs(f), f[: n % 8]):
+            want = 0.0
+            for v in h:
+                if v > want:
+                    want = v
+            assert integrate._largest(np.ascontiguousarray(h), h.size) == want
         for v in (f[int(np.argmax(f))], f[0], f[-1], f[n // 2], np.nan, -np.inf):
             hits = np.flatnonzero(f == v)
             assert integrate.first_equal(f, n, v) == (int(hits[0]) if hits.size else -1)

@@ -624,6 +624,11 @@ _f64 = types.float64
 _TINY = np.finfo(float).tiny
 
 
+#: Samples a block scan (:func:`next_maximum`, :func:`run_end`,
+#: :func:`first_equal`) tests at once.
+_BLOCK = 64
+
+
 @_jit(types.UniTuple(_i64, 2)(_vec, _i64, _i64), error_model="numpy")
 def next_maximum(x, m, i):
     """The next local maximum of ``x[:m]`` scanning from index ``i`` (start at 1).
@@ -632,16 +637,31 @@ def next_maximum(x, m, i):
     a sample or a flat run of equal samples with a lower neighbour on each
     side, reported at the run's middle (rounded down).  Returns ``(index,
     i_next)``, ``index = -1`` when there is none; scan on from ``i_next``.
+
+    The scan can stop only at a sample above the one before and not below
+    the one after; blocks of :data:`_BLOCK` samples with none such are
+    skipped after counting them in a vector loop (as :func:`run_end`).
     """
     i_max = m - 1
     while i < i_max:
-        if x[i - 1] < x[i]:
-            i_ahead = i + 1
-            while i_ahead < i_max and x[i_ahead] == x[i]:
-                i_ahead += 1
-            if x[i_ahead] < x[i]:
-                return (i + i_ahead - 1) // 2, i_ahead + 1
-        i += 1
+        stop = i_max
+        if i >= 1 and i + _BLOCK <= i_max:
+            c = 0
+            for k in range(i, i + _BLOCK):
+                ku = np.uint64(k)
+                c += (x[ku - np.uint64(1)] < x[ku]) & (x[ku + np.uint64(1)] <= x[ku])
+            if c == 0:
+                i += _BLOCK
+                continue
+            stop = i + _BLOCK
+        while i < stop:
+            if x[i - 1] < x[i]:
+                i_ahead = i + 1
+                while i_ahead < i_max and x[i_ahead] == x[i]:
+                    i_ahead += 1
+                if x[i_ahead] < x[i]:
+                    return (i + i_ahead - 1) // 2, i_ahead + 1
+            i += 1
     return -1, m
 
 
@@ -890,10 +910,6 @@ def loading_rate_20_80(t, f, peak):
     lo = f_td + 0.2 * rise
     hi = f_td + 0.8 * rise
     return (hi - lo) / (crossing_up(t, f, hi, peak) - crossing_up(t, f, lo, peak))
-
-
-#: Samples a block scan (:func:`run_end`, :func:`first_equal`) tests at once.
-_BLOCK = 64
 
 
 @_jit(_i64(_vec, _i64, _i64, _f64, types.boolean), error_model="numpy")
@@ -1206,16 +1222,39 @@ _LANES_SIGNATURE = types.void(
     types.float64[:, :, ::1])
 
 
+@_jit(_f64(_vec, _i64), error_model="numpy")
+def _largest(g, m):
+    """The largest of 0 and ``g[:m]``, NaN ignored (that of ``f = 0.0; for v in g:
+    if v > f: f = v``, with eight running maxima that do not wait on one another)."""
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
+    i = 0
+    while i + 8 <= m:
+        v0, v1, v2, v3 = g[i], g[i + 1], g[i + 2], g[i + 3]
+        v4, v5, v6, v7 = g[i + 4], g[i + 5], g[i + 6], g[i + 7]
+        a0 = v0 if v0 > a0 else a0
+        a1 = v1 if v1 > a1 else a1
+        a2 = v2 if v2 > a2 else a2
+        a3 = v3 if v3 > a3 else a3
+        a4 = v4 if v4 > a4 else a4
+        a5 = v5 if v5 > a5 else a5
+        a6 = v6 if v6 > a6 else a6
+        a7 = v7 if v7 > a7 else a7
+        i += 8
+    while i < m:
+        a0 = g[i] if g[i] > a0 else a0
+        i += 1
+    for a in (a1, a2, a3, a4, a5, a6, a7):
+        a0 = a if a > a0 else a0
+    return a0
+
+
 def _lane_finish(grf_batch, r, st, nf, m, peak0, grid, P, t_grid, keep_grf, G_out, g_scratch,
                  acc_col, a, simulated, min_prominence, max_time, threshold, M_out, info, work):
     """The end of run ``r`` of :func:`sweep_lanes_serial` (as :func:`measure_run`'s)."""
     g = G_out[r] if keep_grf else g_scratch
     m = min(m, g.shape[0])
     grf_batch(grid, P[r], g, m, work)
-    f_max = 0.0
-    for i in range(m):
-        if g[i] > f_max:
-            f_max = g[i]
+    f_max = _largest(g, m)
     if st >= 0 and peak0 > 0.0 and f_max < (1.0 - PEAK_RESOLUTION) * peak0:
         st = -5
     info[3 * r] = m
