@@ -558,7 +558,6 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
     def at(x):
         return y_at(index[x]) if x in set(ys) else p_at(index[x])
     lines = []
-    ind2 = indent + "    "
     for lv in range(top + 1):
         for group, comp in units[lv]:
             body = [("temp", v, temp_of[v]) for v in comp]
@@ -580,7 +579,16 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
                 n_rows[0] += 1
             passes = [(fast, False), (printer, True)] if powers else [(printer, False)]
             for pr, guarded in passes:
-                lines.append(f"{indent}for i in range(m):")
+                # (the flagged rows counted first, in a vector loop: most
+                # often there are none, and the exact pass is skipped)
+                ind1 = indent + "    " if guarded else indent
+                ind2 = ind1 + "    "
+                if guarded:
+                    lines.append(f"{indent}_nf = 0")
+                    lines.append(f"{indent}for i in range(m):")
+                    lines.append(f"{indent}    _nf += W[{flag}, i] != 0.0")
+                    lines.append(f"{indent}if _nf > 0:")
+                lines.append(f"{ind1}for i in range(m):")
                 if guarded:
                     lines.append(f"{ind2}if W[{flag}, i] == 0.0:")
                     lines.append(f"{ind2}    continue")
