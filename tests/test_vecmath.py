@@ -142,7 +142,9 @@ def test_liu_nigg_batch_takes_one_log_and_two_exp_passes():
     assert c.batch_source.count("_vlog_rows(") == 1
     assert c.batch_source.count("_vexp_rows(") == 2
     # three levels, the last also run exactly for the rows its fast loop flags
-    assert c.batch_source.count("for i in range(m):") == 4
+    # (after a loop that counts them, and only if there are any)
+    assert c.batch_source.count("for i in range(m):") == 5
+    assert c.batch_source.count("if _nf > 0:") == 1
     body = c.batch_source[c.batch_source.index("def grf_batch"):]
     assert body.count("_powlvf(") == 2 and body.count("_powlv(") == 2
     # A model without shared powers is one loop and no vector pass.
