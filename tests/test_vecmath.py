@@ -224,7 +224,7 @@ _LANES = textwrap.dedent("""
     def check_lanes(same_bits):
         rng = np.random.default_rng(8)
         ln = ri.model("liu-nigg", shoe="hard", v0=0.6)
-        n = 37                                    # not a multiple of the lanes
+        n = 67                          # more than the lanes, not a multiple of them
         sets = {"k1": rng.uniform(1e3, 2e4, n), "c1": rng.uniform(100.0, 1000.0, n),
                 "k2": rng.uniform(1e3, 2e4, n), "c2": rng.uniform(100.0, 1000.0, n)}
         cases = [
@@ -247,6 +247,14 @@ _LANES = textwrap.dedent("""
             if kw.get("max_steps") == 340:
                 # (runs that fail beside runs that end in the same lanes)
                 assert set(one.status.tolist()) == {-1, 0}, one.status
+            # From 2 lanes on, the lane count changes no bit (each lane computes
+            # only its own run), vector functions or not.
+            a, b = others
+            for x, y in [(a.measures[k], b.measures[k]) for k in a.measures] + [
+                    (a.grf, b.grf), (a.states, b.states), (a.y_max, b.y_max),
+                    (a.status, b.status), (a.nfev, b.nfev)]:
+                assert (x is None and y is None) or np.array_equal(x, y, equal_nan=True), \
+                    (model.name, kw)
             c = compiled(model)
             # Without shared powers no vector function is called: the same bits.
             exact = same_bits or (c.batch_rows == 0 and c.lanes_rows == 0)

@@ -551,12 +551,17 @@ def _implausible(model, Y_max, cols, ok):
 
 #: Runs a sweep integrates together, per thread
 #: (:func:`runimpact.integrate.sweep_lanes_serial`); 1 runs them one at a
-#: time (:func:`runimpact.integrate.sweep_measures_serial`).  32 was the
-#: fastest of 16, 32, 48 and 64 on this project's machine (the staged loops
-#: vectorise from 32 rows on).  The results agree to the last few places
-#: whatever its value (to the bit with the scalar fallback of
-#: :mod:`runimpact.vecmath`).
-SWEEP_LANES = 32
+#: time (:func:`runimpact.integrate.sweep_measures_serial`).  A chunk of
+#: fewer runs uses at most :data:`SMALL_CHUNK_LANES` (idle lanes cost as
+#: much as busy ones).  64 was the fastest of 32, 64, 96 and 128 on this
+#: project's machine (12 % less CPU a run than 32); the staged loops
+#: vectorise from 32 rows on.  From 2 lanes on a run's numbers do not
+#: depend on the lane count (each lane computes only its own run); 1 lane
+#: (scalar functions) agrees to the last few places, to the bit with the
+#: scalar fallback of :mod:`runimpact.vecmath`.
+SWEEP_LANES = 64
+#: The most lanes a chunk of fewer than :data:`SWEEP_LANES` runs uses.
+SMALL_CHUNK_LANES = 32
 
 
 def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
@@ -582,6 +587,8 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
             c.rhs, c.grf, c.grf_batch, Y0, P, *a[:10], S, G, *a[10:], Y_max, M, info, work, cols)
         return
     lanes = int(SWEEP_LANES)
+    if Y0.shape[0] < lanes:
+        lanes = min(lanes, SMALL_CHUNK_LANES)
     lane_work = np.ones((max(1, c.lanes_rows, c.grf_lanes_rows), vecmath.padded(lanes)))
     kernels["sweep_lanes_serial"](
         c.rhs, c.grf, c.rhs_lanes, c.grf_lanes, c.grf_batch, Y0, P, *a[:8], a[8], G, *a[10:], Y_max, M, info,
