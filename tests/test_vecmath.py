@@ -365,6 +365,16 @@ def test_runs_integrated_together_equal_runs_one_at_a_time():
     assert namespace["check_lanes"](same_bits=vecmath.WIDTH == 1)
 
 
+def test_lane_count_fills_the_lanes_and_bounds_their_grids():
+    S = sys.modules["runimpact.simulate"]
+    assert S.lane_count(10_000, 2, 3001) == S.SWEEP_LANES
+    assert S.lane_count(S.SWEEP_LANES - 1, 2, 3001) == min(S.SWEEP_LANES, S.SMALL_CHUNK_LANES)
+    n_grid = 200_001                                   # 2 s on a 10 us grid
+    k = S.lane_count(10_000, 2, n_grid)
+    assert 8 <= k < S.SWEEP_LANES and k * 2 * n_grid * 8 <= S.LANE_GRID_BYTES
+    assert S.lane_count(10_000, 4, 10 ** 8) == 8
+
+
 def test_staged_functions_on_laws_unlike_the_catalogues():
     """Piecewise, sign/Abs, Min/Max, scaled, product and sum exponents, two bases, no state."""
     namespace = {}

@@ -553,7 +553,7 @@ def _implausible(model, Y_max, cols, ok):
 #: (:func:`runimpact.integrate.sweep_lanes_serial`); 1 runs them one at a
 #: time (:func:`runimpact.integrate.sweep_measures_serial`).  A chunk of
 #: fewer runs uses at most :data:`SMALL_CHUNK_LANES` (idle lanes cost as
-#: much as busy ones).  64 was the fastest of 32, 64, 96 and 128 on this
+#: much as busy ones), and long grids fewer (:func:`lane_count`).  64 was the fastest of 32, 64, 96 and 128 on this
 #: project's machine (12 % less CPU a run than 32); the staged loops
 #: vectorise from 32 rows on.  From 2 lanes on a run's numbers do not
 #: depend on the lane count (each lane computes only its own run); 1 lane
@@ -562,6 +562,25 @@ def _implausible(model, Y_max, cols, ok):
 SWEEP_LANES = 64
 #: The most lanes a chunk of fewer than :data:`SWEEP_LANES` runs uses.
 SMALL_CHUNK_LANES = 32
+#: The most memory the lanes' output grids of one thread take [bytes] (each
+#: lane keeps its run's grid of the GRF's state entries until the run ends).
+LANE_GRID_BYTES = 64 * 2 ** 20
+
+
+def lane_count(runs: int, n_columns: int, n_grid: int) -> int:
+    """Lanes for a chunk of ``runs`` runs (:data:`SWEEP_LANES`, fewer for a small chunk).
+
+    At most :data:`SMALL_CHUNK_LANES` for fewer than :data:`SWEEP_LANES`
+    runs, and no more than keep the lanes' grids (``n_columns`` state
+    entries of ``n_grid`` instants each) within :data:`LANE_GRID_BYTES`,
+    but at least 8 (or :data:`SWEEP_LANES`, if fewer).  The lane count
+    changes no number.
+    """
+    lanes = int(SWEEP_LANES)
+    if runs < lanes:
+        lanes = min(lanes, SMALL_CHUNK_LANES)
+    per_lane = 8 * max(1, n_columns) * max(1, n_grid)
+    return min(lanes, max(8, LANE_GRID_BYTES // per_lane))
 
 
 def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
@@ -586,9 +605,7 @@ def _measure_chunk(c, Y0, P, run, S, G, Y_max, M, info):
         kernels["sweep_measures_serial"](
             c.rhs, c.grf, c.grf_batch, Y0, P, *a[:10], S, G, *a[10:], Y_max, M, info, work, cols)
         return
-    lanes = int(SWEEP_LANES)
-    if Y0.shape[0] < lanes:
-        lanes = min(lanes, SMALL_CHUNK_LANES)
+    lanes = lane_count(Y0.shape[0], len(c.grf_columns), run["n_grid"])
     lane_work = np.ones((max(1, c.lanes_rows, c.grf_lanes_rows), vecmath.padded(lanes)))
     kernels["sweep_lanes_serial"](
         c.rhs, c.grf, c.rhs_lanes, c.grf_lanes, c.grf_batch, Y0, P, *a[:8], a[8], G, *a[10:], Y_max, M, info,
