@@ -433,7 +433,8 @@ def _staged_body(printer, targets, exprs, ys, ps, y_at, p_at=None, indent="    "
     that is plain arithmetic is computed again by each loop that reads it,
     not stored, so that every loop writes few rows.  Each value is computed
     with the same operations as in the scalar functions (a value computed
-    twice is the same number), so the results differ from theirs only by
+    twice is the same number: numba contracts no multiply and add into an
+    FMA without fastmath), so the results differ from theirs only by
     the vector functions' last-place differences (none with the scalar
     fallback).
 

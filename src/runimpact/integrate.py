@@ -752,8 +752,8 @@ def _best_maximum(f, m, pos, after, thr):
       error_model="numpy")
 def _impact_scan(t, f, m, i_top, simulated, min_prominence, max_time):
     """``(impact, best)`` given ``i_top = argmax(f, m)``: :func:`impact_index`,
-    and the highest maximum after the first prominent one that passes the
-    same threshold (:func:`_best_maximum`, -1 for none).  When there is an
+    and the highest maximum after the first prominent one whose prominence
+    passes the same threshold (:func:`_best_maximum`, -1 for none).  When there is an
     impact peak, ``best`` is the active peak's candidate (:func:`_active_from`):
     the maxima scanned on from where the first one ended are those
     :func:`next_maximum` finds from ``impact + 1``."""
@@ -827,8 +827,9 @@ def active_index(f, m, impact, min_prominence):
 
 @_jit(types.UniTuple(_f64, 2)(_vec, _i64), error_model="numpy")
 def _extremes(f, m):
-    """``(max, min)`` of a NaN-free ``f[:m]`` (``m >= 1``), with eight running
-    extremes of each kind that do not wait on one another."""
+    """``(max, min)`` of a NaN-free ``f[:m]`` (``m >= 1``), with eight
+    independent accumulators of each kind (the CPU overlaps them; one
+    running value would make each comparison wait for the last)."""
     a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = f[0]
     b0 = b1 = b2 = b3 = b4 = b5 = b6 = b7 = f[0]
     i = 0
@@ -914,8 +915,8 @@ def loading_rate_20_80(t, f, peak):
 
 @_jit(_i64(_vec, _i64, _i64, _f64, types.boolean), error_model="numpy")
 def run_end(f, i, m, level, above):
-    """The first index ``j >= i`` of ``f[:m]`` where ``f[j] > level`` is not
-    ``above`` (``m`` if there is none).
+    """The first index ``j >= i`` of ``f[:m]`` where ``(f[j] > level) != above``
+    (``m`` if there is none).
 
     Blocks of :data:`_BLOCK` samples wholly on the run's side are skipped by
     counting them in a vector loop (unsigned indices: no negative-index
@@ -1225,7 +1226,7 @@ _LANES_SIGNATURE = types.void(
 @_jit(_f64(_vec, _i64), error_model="numpy")
 def _largest(g, m):
     """The largest of 0 and ``g[:m]``, NaN ignored (that of ``f = 0.0; for v in g:
-    if v > f: f = v``, with eight running maxima that do not wait on one another)."""
+    if v > f: f = v``, with eight independent accumulators, which the CPU overlaps)."""
     a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
     i = 0
     while i + 8 <= m:

@@ -550,20 +550,21 @@ def _implausible(model, Y_max, cols, ok):
 
 
 #: Runs a sweep integrates together, per thread
-#: (:func:`runimpact.integrate.sweep_lanes_serial`); 1 runs them one at a
-#: time (:func:`runimpact.integrate.sweep_measures_serial`).  A chunk of
-#: fewer runs uses at most :data:`SMALL_CHUNK_LANES` (idle lanes cost as
-#: much as busy ones), and long grids fewer (:func:`lane_count`).  64 was the fastest of 32, 64, 96 and 128 on this
-#: project's machine (12 % less CPU a run than 32); the staged loops
-#: vectorise from 32 rows on.  From 2 lanes on a run's numbers do not
-#: depend on the lane count (each lane computes only its own run); 1 lane
-#: (scalar functions) agrees to the last few places, to the bit with the
-#: scalar fallback of :mod:`runimpact.vecmath`.
+#: (:func:`runimpact.integrate.sweep_lanes_serial`); a value of 1 runs them
+#: one at a time (:func:`runimpact.integrate.sweep_measures_serial`).  A
+#: chunk of fewer runs uses at most :data:`SMALL_CHUNK_LANES` (idle lanes
+#: cost as much as busy ones), and long grids fewer (:func:`lane_count`).
+#: 64 was the fastest of 32, 64, 96 and 128 on this project's machine (12 %
+#: less CPU a run than 32); the staged loops vectorise from 32 rows on.  From
+#: 2 lanes on a run's numbers do not depend on the lane count (each lane
+#: computes only its own run); 1 lane (scalar functions) agrees to the last
+#: few places, to the bit with the scalar fallback of :mod:`runimpact.vecmath`.
 SWEEP_LANES = 64
 #: The most lanes a chunk of fewer than :data:`SWEEP_LANES` runs uses.
 SMALL_CHUNK_LANES = 32
-#: The most memory the lanes' output grids of one thread take [bytes] (each
-#: lane keeps its run's grid of the GRF's state entries until the run ends).
+#: The memory the lanes' output grids of one thread should stay within
+#: [bytes] (each lane keeps its run's grid of the GRF's state entries until
+#: the run ends); a target, exceeded only when 8 lanes need more.
 LANE_GRID_BYTES = 64 * 2 ** 20
 
 
@@ -571,7 +572,7 @@ def lane_count(runs: int, n_columns: int, n_grid: int) -> int:
     """Lanes for a chunk of ``runs`` runs (:data:`SWEEP_LANES`, fewer for a small chunk).
 
     At most :data:`SMALL_CHUNK_LANES` for fewer than :data:`SWEEP_LANES`
-    runs, and no more than keep the lanes' grids (``n_columns`` state
+    runs, and no more than would keep the lanes' grids (``n_columns`` state
     entries of ``n_grid`` instants each) within :data:`LANE_GRID_BYTES`,
     but at least 8 (or :data:`SWEEP_LANES`, if fewer).  The lane count
     changes no number.
